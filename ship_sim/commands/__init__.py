@@ -1,0 +1,1 @@
+"""Subcommands of ``ship-sim``: each module defines add_arguments(parser) and run(args, config)."""

@@ -1,0 +1,13 @@
+"""Code style: flake8 with the ament_flake8 settings (setup.cfg [flake8])."""
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def test_flake8_clean():
+    result = subprocess.run(
+        [sys.executable, '-m', 'flake8', 'ship_sim', 'test', 'setup.py', 'launch'],
+        cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
