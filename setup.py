@@ -45,7 +45,7 @@ setup(
     ],
     extras_require={
         'ros': ros_wheels,
-        'export': ['usd-core>=24.0', 'imageio>=2.30', 'imageio-ffmpeg>=0.4'],
+        'export': ['usd-core>=24.0', 'imageio>=2.30', 'imageio-ffmpeg>=0.4', 'pygltflib>=1.16'],
         'test': [
             'pytest>=7.0',
             'pytest-timeout>=2.1',
