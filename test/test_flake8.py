@@ -7,7 +7,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def test_flake8_clean():
+    paths = [p for p in ('ship_sim', 'test', 'setup.py', 'launch', 'tools') if (ROOT / p).exists()]
     result = subprocess.run(
-        [sys.executable, '-m', 'flake8', 'ship_sim', 'test', 'setup.py', 'launch'],
+        [sys.executable, '-m', 'flake8', *paths],
         cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
