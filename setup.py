@@ -37,6 +37,7 @@ setup(
         'numpy>=1.24',
         'scipy>=1.10',
         'trimesh>=4.0',
+        'networkx>=3.0',  # trimesh.repair.fix_winding (inconsistently wound meshes)
         'numba>=0.59',
         'pyyaml>=6.0',
         'matplotlib>=3.7',
