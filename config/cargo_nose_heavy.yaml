@@ -1,0 +1,6 @@
+# Thesis §3.6: the cargo ship painted nose-heavy, so it trims by the head.
+# Layer after cargo.yaml.
+/**:
+  ros__parameters:
+    ship:
+      weights: nose_heavy             # painted per-vertex weights (thesis 2.21-2.23)

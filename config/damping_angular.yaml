@@ -1,0 +1,9 @@
+# Thesis §3.1 damping variant 3 of 4: angular velocity damping, 0.001 of omega removed each
+# solver step; no PID.
+/**:
+  ros__parameters:
+    pid:
+      enabled: false
+    damping:
+      angular: 0.001                  # fraction per solver step
+      linear: 0.0                     # 1/s

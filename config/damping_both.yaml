@@ -1,0 +1,14 @@
+# Thesis §3.1 damping variant 4 of 4: PID velocity damping (kappa_d = 10 N s/m, target speed
+# 0) and angular damping 0.001 per solver step.
+/**:
+  ros__parameters:
+    pid:
+      enabled: true
+      kp: [0.0, 0.0, 0.0]             # N/m
+      ki: [0.0, 0.0, 0.0]             # N/(m s)
+      kd: [10.0, 10.0, 10.0]          # N s/m
+      mass_normalized: false
+      target_velocity: [0.0, 0.0, 0.0]  # m/s, world
+    damping:
+      angular: 0.001                  # fraction per solver step
+      linear: 0.0                     # 1/s

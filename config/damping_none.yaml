@@ -1,0 +1,8 @@
+# Thesis §3.1 damping variant 1 of 4: hydrostatic forces only.
+/**:
+  ros__parameters:
+    pid:
+      enabled: false
+    damping:
+      angular: 0.0                    # fraction of omega removed per solver step
+      linear: 0.0                     # 1/s
