@@ -17,11 +17,12 @@ arguments or the parameter defaults apply).  The result's ``position`` (COM, wor
 ``'direct'``
     Root-find heave z, roll and pitch (x, y and yaw kept) so that the pressure force balances
     gravity and its moment about the centre of mass vanishes (centre of buoyancy under G).
-    Attitude and heave are solved with the exact ``'clipped'`` force; with
-    ``force_method='centroid'`` the heave is then re-solved (bisection) with the thesis'
-    centroid rule at that attitude, so a simulation using that rule starts at rest in its own
-    model.  ``force_method=None`` means ``hydrostatics.method`` of the config (``'clipped'``
-    for a Hull).
+    The exact ``'clipped'`` force is solved first; with ``force_method='centroid'`` the
+    thesis' rule is then solved from there (it is continuous but kinked: if the root finder
+    stalls, the exact attitude is kept and only the heave balanced, ``details['converged']``
+    False), so a simulation using that rule starts at rest in its own model.
+    ``force_method=None`` means ``hydrostatics.method`` of the config (``'clipped'`` for a
+    Hull).
 ``'half_period'`` (thesis §3.5, method 1)
     Run the undamped :class:`~ship_sim.simulation.Simulation` in calm water from the
     configured initial state and average the COM height over the frames from the start (a
@@ -158,30 +159,37 @@ def _solve_heave(hull, xy, rot, sea_level, density, gravity, method) -> float:
                   maxiter=200)
 
 
-def _solve_direct(hull, xy, yaw, sea_level, density, gravity) -> tuple[float, float, float]:
-    """(z, roll, pitch) with zero net force and zero moment about G (clipped force)."""
-    z0 = _solve_heave(hull, xy, _euler_matrix(0.0, 0.0, yaw), sea_level, density, gravity,
-                      'clipped')
+def _solve_direct(hull, xy, yaw, sea_level, density, gravity, method='clipped',
+                  start: Optional[tuple[float, float, float]] = None
+                  ) -> tuple[tuple[float, float, float], bool]:
+    """(z, roll, pitch) with zero net force and zero moment about G, and whether it converged.
+
+    Both force methods are continuous in the pose (a centroid crossing the surface carries zero
+    depth), the clipped one also smooth; the centroid rule's kinks can stop the root finder,
+    which is then reported as not converged.
+    """
     weight = hull.total_mass * gravity
+    if start is None:
+        z0 = _solve_heave(hull, xy, _euler_matrix(0.0, 0.0, yaw), sea_level, density, gravity,
+                          method)
+        start = (z0, 0.0, 0.0)
     extent = np.ptp(hull.vertices, axis=0)
     length = float(np.linalg.norm(extent))
 
     def residual(u: np.ndarray) -> np.ndarray:
         z, roll, pitch = u
         res = hull_hydrostatics(hull, [xy[0], xy[1], z], _euler_matrix(roll, pitch, yaw),
-                                sea_level, density, gravity, 'clipped')
+                                sea_level, density, gravity, method)
         return np.array([(res.force[2] - weight) / weight,
                          res.torque[0] / (weight * length),
                          res.torque[1] / (weight * length)])
 
-    start = np.array([z0, 0.0, 0.0])
+    start = np.asarray(start, float)
     if np.max(np.abs(residual(start))) < 1e-13:
-        return z0, 0.0, 0.0
+        return (float(start[0]), float(start[1]), float(start[2])), True
     sol = root(residual, start, method='hybr', options={'xtol': 1e-13})
-    if not sol.success or np.max(np.abs(sol.fun)) > 1e-8:
-        raise ShipSimError(f"the calm-water equilibrium of '{hull.name}' was not found "
-                           f'({sol.message.strip()}); the hull may have no upright rest.')
-    return float(sol.x[0]), float(sol.x[1]), float(sol.x[2])
+    ok = bool(sol.success) and np.max(np.abs(sol.fun)) <= 1e-8
+    return (float(sol.x[0]), float(sol.x[1]), float(sol.x[2])), ok
 
 
 def hydrostatic_report(hull, position, orientation, density: float, gravity: float,
@@ -255,11 +263,22 @@ def find_equilibrium(config_or_hull, hull=None, *, method: str = 'direct',
     if method_options:
         raise ParameterError(f'the direct equilibrium takes no options, got '
                              f"{', '.join(sorted(method_options))}.")
-    z, roll, pitch = _solve_direct(hull, xy, yaw, sea_level, density, gravity)
-    details = {'clipped_z': z}
+    (z, roll, pitch), ok = _solve_direct(hull, xy, yaw, sea_level, density, gravity)
+    if not ok:
+        raise ShipSimError(f"the calm-water equilibrium of '{hull.name}' was not found; the "
+                           'hull may have no upright rest.')
+    details = {'clipped_z': z, 'clipped_attitude': (roll, pitch), 'converged': True}
     if force_method == 'centroid':
-        z = _solve_heave(hull, xy, _euler_matrix(roll, pitch, yaw), sea_level, density,
-                         gravity, 'centroid')
+        # Start from the exact pose; if the centroid rule's kinks stop the root finder, keep
+        # the exact attitude and balance the heave only.
+        pose, ok = _solve_direct(hull, xy, yaw, sea_level, density, gravity, 'centroid',
+                                 start=(z, roll, pitch))
+        if ok:
+            z, roll, pitch = pose
+        else:
+            z = _solve_heave(hull, xy, _euler_matrix(roll, pitch, yaw), sea_level, density,
+                             gravity, 'centroid')
+        details['converged'] = ok
     quat = Rotation.from_euler('xyz', [roll, pitch, yaw]).as_quat()
     return hydrostatic_report(hull, [xy[0], xy[1], z], quat, density, gravity, sea_level,
                               'direct', force_method, details)
