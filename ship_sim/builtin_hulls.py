@@ -162,6 +162,157 @@ def _box(size: tuple[float, float, float]) -> BuiltinHull:
                        0.5 * volume * BOX_REFERENCE_DENSITY, {'default': ones, 'uniform': ones})
 
 
+# --- cargo ship -----------------------------------------------------------------------------
+# A procedural feeder container ship comparable to the thesis' 12,000 t "Maersk Arun": stations
+# every ~1.3 m, each a superellipse half-section (boxy amidships, U/V-shaped at the ends), a fine
+# raked bow, a run rising to a rounded overhanging stern, a flat deck and an aft deckhouse.
+
+CARGO_LENGTH = 160.0  # m, over the deck, stern to stem
+CARGO_BEAM = 26.0  # m
+CARGO_DEPTH = 14.0  # m, keel to deck
+CARGO_BASELINE = -4.3  # m, model z of the keel: the 12,000 t waterline is near z = 0
+CARGO_MASS = 1.2e7  # kg, thesis §3
+CARGO_EDGE = 1.3  # m, target triangle edge of the simulation mesh
+CARGO_RENDER_EDGE = 5.0  # m, the coarse render mesh
+BOW_RAKE = 9.0  # m, stem set back at the keel
+STERN_RAKE = 5.0  # m, stern overhang
+HOUSE = (0.09, 0.19, 9.0, 12.0)  # deckhouse: from, to (fraction of length), half width, height
+
+
+def _smoothstep(t: np.ndarray) -> np.ndarray:
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def _station_shape(xi: float) -> tuple[float, float, float]:
+    """Deck half-breadth a (m), keel height zk (m) and section exponent n at xi = x / L."""
+    half = CARGO_BEAM / 2.0
+    if xi >= 0.62:  # forebody: fine entrance, flared sections
+        t = (xi - 0.62) / 0.38
+        return half * (1.0 - t ** 2.0), 0.0, 10.0 - 7.5 * t ** 0.8
+    if xi <= 0.30:  # afterbody: the run rises towards the stern
+        s = (0.30 - xi) / 0.30
+        return (half * (1.0 - s ** 3.5), 0.42 * CARGO_DEPTH * s ** 2.2,
+                10.0 - 6.0 * s ** 1.5)
+    return half, 0.0, 10.0  # parallel midbody
+
+
+def _half_section(xi: float, edge: float) -> np.ndarray:
+    """Port half-section (y, z) from the deck edge down to the keel, a point every ~edge m."""
+    a, zk, n = _station_shape(xi)
+    theta = np.linspace(0.5 * math.pi, 0.0, 400)
+    sin, cos = np.sin(theta), np.cos(theta)
+    sin[-1], cos[0] = 0.0, 0.0
+    y = a * sin ** (2.0 / n)  # superellipse |y/a|^n + |(D - z)/(D - zk)|^n = 1
+    z = CARGO_DEPTH - (CARGO_DEPTH - zk) * cos ** (2.0 / n)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
+    target = np.linspace(0.0, s[-1], max(1, int(round(s[-1] / edge))) + 1)
+    return np.stack([np.interp(target, s, y), np.interp(target, s, z)], -1)
+
+
+def _strip(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Triangulate the band between polylines a and b, always taking the shorter diagonal."""
+    i = j = 0
+    na, nb = len(a) - 1, len(b) - 1
+    faces = []
+    while i < na or j < nb:
+        if i < na and (j == nb or np.sum((a[i + 1] - b[j]) ** 2)
+                       <= np.sum((a[i] - b[j + 1]) ** 2)):
+            faces.append((i, i + 1, na + 1 + j))
+            i += 1
+        else:
+            faces.append((i, na + 2 + j, na + 1 + j))
+            j += 1
+    return np.concatenate([a, b]), np.array(faces, dtype=np.int64)
+
+
+def _grid(origin: np.ndarray, du: np.ndarray, dv: np.ndarray, nu: int, nv: int
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """A planar nu x nv grid of quads (two triangles each) spanned by du and dv."""
+    uu, vv = np.meshgrid(np.linspace(0.0, 1.0, nu + 1), np.linspace(0.0, 1.0, nv + 1),
+                         indexing='ij')
+    points = origin + uu[..., None] * du + vv[..., None] * dv
+    return points.reshape(-1, 3), _grid_faces(nu + 1, nv + 1, False, False)
+
+
+def cargo_mesh(edge: float) -> tuple[np.ndarray, np.ndarray]:
+    """Closed cargo-ship surface, triangles of edge ~``edge`` m (unwelded, any winding)."""
+    depth = CARGO_DEPTH
+    n_st = max(8, int(round(CARGO_LENGTH / edge)))
+    xs = np.linspace(0.0, CARGO_LENGTH, n_st + 1)
+    i0, i1 = int(round(HOUSE[0] * n_st)), int(round(HOUSE[1] * n_st))
+    w, house_height = HOUSE[2], HOUSE[3]
+    k_mid = max(1, int(round(2.0 * w / edge)))
+    sections, decks = [], []
+    for i, x in enumerate(xs):
+        yz = _half_section(x / CARGO_LENGTH, edge)
+        sections.append(np.column_stack([np.full(len(yz), x), yz]))
+        a = yz[0, 0]
+        if i0 <= i <= i1:  # deck rows split around the deckhouse footprint
+            port = np.linspace(a, w, max(1, int(round((a - w) / edge))) + 1)
+            parts = [port, np.linspace(w, -w, k_mid + 1), -port[::-1]]
+        else:
+            parts = [np.linspace(a, -a, max(1, int(round(2.0 * a / edge))) + 1)]
+        decks.append([np.column_stack([np.full(len(p), x), p, np.full(len(p), depth)])
+                      for p in parts])
+    pieces = []
+    mirror = np.array([1.0, -1.0, 1.0])
+    for i in range(n_st):
+        pieces.append(_strip(sections[i], sections[i + 1]))  # port side
+        pieces.append(_strip(sections[i] * mirror, sections[i + 1] * mirror))  # starboard
+        if i0 <= i < i1:
+            pieces.append(_strip(decks[i][0], decks[i + 1][0]))
+            pieces.append(_strip(decks[i][-1], decks[i + 1][-1]))
+        else:
+            pieces.append(_strip(*(np.concatenate([d[0]] + [p[1:] for p in d[1:]])
+                                   for d in (decks[i], decks[i + 1]))))
+    x0, x1 = xs[i0], xs[i1]
+    nz, nx = max(1, int(round(house_height / edge))), i1 - i0
+    along, up, across = (np.array([x1 - x0, 0.0, 0.0]), np.array([0.0, 0.0, house_height]),
+                         np.array([0.0, -2.0 * w, 0.0]))
+    pieces += [_grid(np.array([x0, w, depth]), along, up, nx, nz),  # port wall
+               _grid(np.array([x0, -w, depth]), along, up, nx, nz),  # starboard wall
+               _grid(np.array([x0, w, depth]), across, up, k_mid, nz),  # aft wall
+               _grid(np.array([x1, w, depth]), across, up, k_mid, nz),  # front wall
+               _grid(np.array([x0, w, depth + house_height]), along, across, nx, k_mid)]
+    offsets = np.cumsum([0] + [len(p) for p, _ in pieces])
+    vertices = np.concatenate([p for p, _ in pieces])
+    faces = np.concatenate([f + o for (_, f), o in zip(pieces, offsets)])
+    # Bow rake and stern overhang: a smooth shear of x with height (keeps coincident points
+    # coincident, so the welded surface stays closed).
+    xi = vertices[:, 0] / CARGO_LENGTH
+    zn = np.clip(vertices[:, 2] / depth, 0.0, 1.0)
+    vertices[:, 0] += (_smoothstep((0.09 - xi) / 0.09) * STERN_RAKE * (1.0 - zn)
+                       - _smoothstep((xi - 0.70) / 0.30) * BOW_RAKE * (1.0 - zn) ** 1.5)
+    vertices[:, 0] -= CARGO_LENGTH / 2.0  # midship at x = 0
+    vertices[:, 2] += CARGO_BASELINE
+    return vertices, faces
+
+
+def _cargo_paintings(vertices: np.ndarray) -> dict[str, np.ndarray]:
+    """Default (heavy low, slightly forward) and nose-heavy (thesis §3.6) vertex weights."""
+    xi = np.clip(vertices[:, 0] / CARGO_LENGTH + 0.5, 0.0, 1.0)  # 0 stern .. 1 bow
+    zn = np.clip((vertices[:, 2] - CARGO_BASELINE) / CARGO_DEPTH, 0.0, 1.0)  # 0 keel .. 1 deck
+    low = 0.25 + 0.75 * (1.0 - zn) ** 2
+    default = low * (0.75 + 0.25 * xi)
+    nose = low * (0.1 + 0.9 * xi ** 4)
+    return {'default': default / default.max(), 'nose_heavy': nose / nose.max(),
+            'uniform': np.ones(len(vertices))}
+
+
+@functools.lru_cache(maxsize=None)
+def _cargo() -> BuiltinHull:
+    from ship_sim.hull import clean_mesh  # local: hull imports this module
+
+    vertices, faces, _ = clean_mesh(*cargo_mesh(CARGO_EDGE), None, 'builtin:cargo')
+    render_v, render_f, _ = clean_mesh(*cargo_mesh(CARGO_RENDER_EDGE), None,
+                                       'builtin:cargo render mesh')
+    paintings = {k: _frozen(v, np.float64) for k, v in _cargo_paintings(vertices).items()}
+    return BuiltinHull('builtin:cargo', _frozen(vertices, np.float64), _frozen(faces, np.int64),
+                       _frozen(render_v, np.float64), _frozen(render_f, np.int64), CARGO_MASS,
+                       paintings)
+
+
 # --- registry -------------------------------------------------------------------------------
 
 BUILTIN_NAMES = ('builtin:torus', 'builtin:box', 'builtin:cargo')
@@ -178,5 +329,7 @@ def builtin_hull(name: str, box_size: tuple[float, float, float] = (10.0, 4.0, 2
             raise MeshError(f'ship.box_size must be three positive lengths in m, '
                             f'got {box_size!r}.')
         return _box(size)
+    if name == 'builtin:cargo':
+        return _cargo()
     raise MeshError(f"ship.mesh '{name}' is not a built-in hull; expected one of "
                     f"{', '.join(BUILTIN_NAMES)} or a mesh file.")
