@@ -127,20 +127,25 @@ def test_torus_both_methods_archimedes():
             assert 0.03 < error < 0.09
 
 
-def test_cargo_archimedes_and_buoyancy_under_gravity():
+@pytest.fixture(scope='module')
+def cargo_default():
     cfg = Config({'ship.mesh': 'builtin:cargo'})
-    try:
+    return cfg, load_hull(cfg)
+
+
+@pytest.mark.parametrize('weights', ['', 'nose_heavy'])
+def test_cargo_archimedes_and_buoyancy_under_gravity(weights, cargo_default):
+    cfg, hull = cargo_default
+    if weights:
+        cfg = cfg.replace({'ship.weights': weights})
         hull = load_hull(cfg)
-    except ShipSimError as error:
-        pytest.skip(f'builtin:cargo not available yet: {error}')
     rep = find_equilibrium(cfg, hull, force_method='clipped')
     length = float(np.ptp(hull.vertices[:, 0]))
     # Archimedes M = rho V at the pose, checked with trimesh's plane slice (independent).
     verts = world_vertices(hull, rep.position, rep.orientation)
     sliced = trimesh.intersections.slice_faces_plane(verts, hull.faces,
                                                      np.array([0.0, 0.0, -1.0]), np.zeros(3))
-    mesh = trimesh.Trimesh(*sliced[:2], process=False)
-    tri = mesh.vertices[mesh.faces]
+    tri = sliced[0][sliced[1]]
     six = np.einsum('ij,ij->i', tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))
     volume = six.sum() / 6.0
     centroid = (six[:, None] * tri.sum(axis=1) / 4.0).sum(axis=0) / 6.0 / volume
@@ -149,13 +154,21 @@ def test_cargo_archimedes_and_buoyancy_under_gravity():
     np.testing.assert_allclose(centroid[:2], rep.position[:2], atol=1e-8 * length)
     np.testing.assert_allclose(rep.center_of_buoyancy, centroid, atol=1e-8 * length)
     assert rep.gm_transverse > 0 and rep.gm_longitudinal > rep.gm_transverse
-    # The centroid rule at the same pose (measured on the cargo mesh, see README).
+    if weights == 'nose_heavy':
+        # Thesis §3.6: the nose-heavy painting trims by the head (positive pitch = bow
+        # down, REP 103); measured 0.079 rad against 0.0014 rad for the default painting.
+        assert rep.pitch > 0.03
+        return
+    assert abs(rep.pitch) < 0.01
+    # The centroid rule at the same pose, 13,434 even triangles: measured buoyancy -2.1e-4
+    # of M g, pitch lever 1.1 mm (7e-6 L); its own rest draft 1.1 mm deeper.
     cen = hull_hydrostatics(hull, rep.position, rep.orientation, 0.0, RHO, G, 'centroid')
     force_error = abs(cen.force[2] / (hull.total_mass * G) - 1.0)
     lever = np.linalg.norm(cen.torque[:2]) / (hull.total_mass * G)
-    assert force_error < 0.02 and lever < 0.01 * length
+    assert 1e-5 < force_error < 1e-3
+    assert 1e-7 * length < lever < 1e-4 * length
     own = find_equilibrium(cfg, hull, force_method='centroid')
-    assert abs(own.draft - rep.draft) < 0.02 * rep.draft
+    assert 1e-5 * rep.draft < abs(own.draft - rep.draft) < 1e-3 * rep.draft
 
 
 def run_cli(*args):
