@@ -49,6 +49,10 @@ class OceanSurface:
     mode_variance : np.ndarray
         (N, N) ``P(k) = <Psi>_cell dk^2 / 2`` in m^2, fftfreq order; the height variance is
         ``2 sum(P)`` (:attr:`hs_grid`).
+    h0 : np.ndarray
+        (N, N) complex amplitudes h0(k) of thesis (2.16), fftfreq order [ky index, kx index].
+    kx, ky, k, omega : np.ndarray
+        (N, N) wave vector components, magnitude (rad/m) and omega(k) (rad/s), same order.
     """
 
     def __init__(self, config: Config, oversample: int = OVERSAMPLE) -> None:
@@ -94,6 +98,7 @@ class OceanSurface:
         h0_minus = np.roll(np.flip(h0, (0, 1)), 1, (0, 1))           # h0(-k)
         # thesis (2.17) with the sign flipped so that waves run along +k (downwind):
         # h(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}.
+        self.h0 = h0
         self._a = h0
         self._b = np.conj(h0_minus)
         half = n // 2 + 1
