@@ -25,6 +25,8 @@ from ship_sim.errors import ParameterError
 #: Each k-cell's variance is the mean of Psi over OVERSAMPLE x OVERSAMPLE points of the cell
 #: (the midpoint rule Psi(k) dk^2 misjudges the few cells under a narrow, directional peak).
 OVERSAMPLE = 4
+#: ... for the cells within this many cell widths of k = 0 (where a peak can sit few cells out).
+REFINE_RADIUS = 16
 
 
 class OceanSurface:
@@ -127,16 +129,28 @@ class OceanSurface:
         return np.where(k > 0.0, psi, 0.0)
 
     def _cell_mean_psi(self, dk: float, q: int) -> np.ndarray:
-        total = np.zeros(self.kx.shape)
-        offsets = ((np.arange(q) + 0.5) / q - 0.5) * dk
-        for oy in offsets:
-            for ox in offsets:
-                kx, ky = self.kx + ox, self.ky + oy
-                k = np.hypot(kx, ky)
-                with np.errstate(divide='ignore'):
-                    resolution = np.where(k > 0.0, dk / (q * k), 0.0)
-                total += self.variance_spectrum(kx, ky, resolution)
-        return total / (q * q)
+        """Psi averaged over each k-cell: q x q points within REFINE_RADIUS cells of k = 0.
+
+        Farther out a cell spans a small angle and a small fraction of k, and the midpoint
+        value is already the cell mean to O((dk/k)^2).
+        """
+        with np.errstate(divide='ignore'):
+            resolution = np.where(self.k > 0.0, dk / self.k, 0.0)
+        total = self.variance_spectrum(self.kx, self.ky, resolution)
+        near = self.k < REFINE_RADIUS * dk
+        if q > 1 and np.any(near):
+            kx0, ky0 = self.kx[near], self.ky[near]
+            acc = np.zeros(kx0.shape)
+            offsets = ((np.arange(q) + 0.5) / q - 0.5) * dk
+            for oy in offsets:
+                for ox in offsets:
+                    kx, ky = kx0 + ox, ky0 + oy
+                    k = np.hypot(kx, ky)
+                    with np.errstate(divide='ignore'):
+                        res = np.where(k > 0.0, dk / (q * k), 0.0)
+                    acc += self.variance_spectrum(kx, ky, res)
+            total[near] = acc / (q * q)
+        return total
 
     @property
     def hs_spectral(self) -> float:
