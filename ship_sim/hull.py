@@ -96,11 +96,11 @@ def _read_mesh_file(path: str, what: str) -> tuple[np.ndarray, np.ndarray, Optio
     try:
         loaded = trimesh.load(path, process=False)
     except Exception as error:  # trimesh raises many types on malformed files
-        reason = _first_line(error)
-        if isinstance(error, (ImportError, KeyError, IndexError)):
+        reason = _first_line(error).rstrip('!.')
+        if isinstance(error, (ImportError, KeyError, IndexError)) or ' ' not in reason:
             reason = 'malformed content'  # trimesh's own message would mislead here
-        raise MeshError(f"{what} file '{path}' could not be read as a "
-                        f'{extension[1:].upper()} mesh ({reason}).') from None
+        raise MeshError(f"{what} file '{path}' could not be read as a mesh of type "
+                        f'{extension[1:].upper()} ({reason}).') from None
     meshes = []
     if isinstance(loaded, trimesh.Scene):
         try:
