@@ -15,7 +15,11 @@ gravity, sea level and the PID target) into a flat dict a person compares runs b
 - ``max_tilt`` (deg): largest angle between the body z axis and world z;
 - ``capsizes``: how many times the tilt rose through 90 degrees;
 - ``energy_start`` / ``energy_end`` (J): kinetic (translation + rotation) plus gravitational
-  potential energy relative to the first frame (hydrostatic energy is not included).
+  potential energy relative to the first frame (hydrostatic energy is not included);
+- ``quarters``: heave amplitude, roll/pitch rms and maximum tilt in the first and the last
+  quarter of the run (does a motion decay or grow?); ``min_draft`` (negative: the hull left
+  the water), ``min_top_height`` (the hull's highest point above the sea level; negative:
+  fully submerged).
 """
 from __future__ import annotations
 
@@ -166,6 +170,10 @@ def oscillation(signal: np.ndarray, dt: float) -> dict[str, Optional[float]]:
     }
 
 
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((x - x.mean()) ** 2))) if len(x) else 0.0
+
+
 def upward_crossings(signal: np.ndarray, level: float) -> int:
     """How many times ``signal`` rises from below ``level`` to at or above it."""
     above = np.asarray(signal) >= level
@@ -230,12 +238,24 @@ def summarize(trajectory: Trajectory, hull: Any = None, config: Any = None) -> d
         'max_angular_speed': float(np.linalg.norm(trajectory.angular_velocity, axis=1).max()),
         'finite': bool(np.all(np.isfinite(trajectory.position))),
     }
+    quarter = max(1, n // 4)
+    early, late = slice(0, quarter), slice(n - quarter, n)
+    summary['quarters'] = {
+        'heave_amplitude': [float(0.5 * np.ptp(trajectory.position[s, 2])) for s in (early, late)],
+        'roll_rms': [_rms(angles[s, 0]) for s in (early, late)],
+        'pitch_rms': [_rms(angles[s, 1]) for s in (early, late)],
+        'max_tilt': [float(tilt[s].max()) for s in (early, late)],
+    }
+    summary['max_horizontal_speed'] = float(
+        np.linalg.norm(trajectory.velocity[:, :2], axis=1).max())
     sea_level = float(config['ocean.sea_level']) if config is not None else 0.0
     if hull is not None:
         step = max(1, len(hull.vertices) // 4000)  # cap the work on dense hulls
-        keel = world_vertices(trajectory, hull.vertices[::step],
-                              hull.center_of_mass)[:, :, 2].min(axis=1)
+        world = world_vertices(trajectory, hull.vertices[::step], hull.center_of_mass)
+        keel = world[:, :, 2].min(axis=1)
         summary['mean_draft'] = float(np.mean(sea_level - keel))
+        summary['min_draft'] = float(np.min(sea_level - keel))
+        summary['min_top_height'] = float(np.min(world[:, :, 2].max(axis=1) - sea_level))
         gravity = float(config['gravity']) if config is not None else 9.8
         energy = energies(trajectory, float(hull.total_mass), hull.inertia, gravity)
         summary['energy_start'] = float(energy[0])

@@ -187,3 +187,16 @@ def test_bad_trajectory_file_is_a_user_error(tmp_path):
     path.write_text('a,b\n1,2\n')
     with pytest.raises(analysis.ShipSimError, match='expects columns'):
         analysis.load_trajectory(str(path))
+
+
+def test_quarters_show_a_decaying_heave_and_a_growing_roll():
+    traj = _trajectory(
+        position=lambda t: np.stack([0 * t, 0 * t, np.exp(-t / 5) * np.cos(2 * np.pi * t)], 1),
+        orientation=lambda t: _axis_quaternions([1, 0, 0], np.radians(t) * np.sin(3 * t)))
+    quarters = analysis.summarize(traj)['quarters']
+    first, last = quarters['heave_amplitude']
+    # the envelope exp(-t/5) over 25 s: the last quarter starts near t = 18.75 s
+    assert first == pytest.approx(0.5 * (1 + np.exp(-0.5 / 5)), rel=0.05)
+    assert last < 0.05 * first
+    assert quarters['roll_rms'][1] > 5 * quarters['roll_rms'][0]
+    assert quarters['max_tilt'][1] > quarters['max_tilt'][0]
