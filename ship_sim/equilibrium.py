@@ -43,6 +43,7 @@ import math
 from typing import Any, Optional
 
 import numpy as np
+from scipy.interpolate import CubicHermiteSpline
 from scipy.optimize import brentq, root
 from scipy.spatial.transform import Rotation
 
@@ -83,8 +84,8 @@ class EquilibriumReport:
     bm_transverse: float           # m
     bm_longitudinal: float         # m
     center_of_flotation: np.ndarray  # (2,) m, world x, y
-    residual_force: np.ndarray     # (3,) N, pressure force + gravity at the pose
-    residual_torque: np.ndarray    # (3,) N m about the COM at the pose
+    residual_force: np.ndarray     # (3,) N, pressure force + gravity (force_method)
+    residual_torque: np.ndarray    # (3,) N m about the COM (force_method)
     method: str
     force_method: str
     details: dict = field(default_factory=dict)
@@ -233,6 +234,9 @@ def hydrostatic_report(hull, position, orientation, density: float, gravity: flo
     pitch_t = 2 * math.pi * k_yy / math.sqrt(gravity * gm_l) if gm_l > 0 else math.nan
     roll, pitch, yaw = rot.as_euler('xyz')
     weight = np.array([0.0, 0.0, -mass * gravity])
+    # The balance is judged in the force model that found the pose.
+    own = res if force_method == 'clipped' else hull_hydrostatics(
+        hull, position, matrix, sea_level, density, gravity, force_method)
     return EquilibriumReport(
         mass=mass, draft=draft, displaced_volume=volume, waterplane_area=a_wp,
         center_of_mass=position.copy(), center_of_buoyancy=cob, gm_transverse=gm_t,
@@ -240,7 +244,7 @@ def hydrostatic_report(hull, position, orientation, density: float, gravity: flo
         position=position.copy(), orientation=quat / np.linalg.norm(quat), roll=float(roll),
         pitch=float(pitch), yaw=float(yaw), kb=kb, kg=kg, bm_transverse=bm_t,
         bm_longitudinal=bm_l, center_of_flotation=res.center_of_flotation,
-        residual_force=res.force + weight, residual_torque=res.torque, method=method,
+        residual_force=own.force + weight, residual_torque=own.torque, method=method,
         force_method=force_method, details=dict(details or {}))
 
 
@@ -306,39 +310,61 @@ def _simulated(method, config, hull, density, gravity, sea_level, force_method,
 
 
 def _half_period(sim, hull, density, gravity, sea_level, force_method, max_time):
-    """Thesis §3.5 method 1: mean COM height from the start to the next turning point."""
+    """Thesis §3.5 method 1: mean COM height between two turning points of the free bob.
+
+    The frames are joined by a cubic Hermite curve through (z, v_z); the turning points are
+    the zeros of v_z on it and the mean is its integral over them divided by the duration
+    (the thesis' plain mean of the frames, both ends included, is kept in
+    ``details['frame_mean']``: it carries an end-sample bias of order amplitude / frames).
+    """
     state = sim.state
+    times = [float(state.time)]
     heights = [float(state.position[2])]
     speeds = [float(state.velocity[2])]
     position = np.asarray(state.position, float)
     orientation = np.asarray(state.orientation, float)
-    frames = 0
     limit = int(math.ceil(max_time * sim.config['solver.frame_rate']))
+    turns = [0] if speeds[0] == 0.0 else []     # frame indices just after a turning point
     direction = 0.0
-    while frames < limit:
+    while len(turns) < 2:
+        if len(times) > limit:
+            raise ShipSimError(f'the half-period equilibrium saw no two turning points within '
+                               f'{max_time:g} s of simulated time.')
         state = sim.step(1)
-        frames += 1
+        times.append(float(state.time))
         heights.append(float(state.position[2]))
         speeds.append(float(state.velocity[2]))
-        if direction == 0.0:
-            direction = math.copysign(1.0, speeds[-1]) if speeds[-1] != 0.0 else 0.0
+        if speeds[-1] == 0.0:
             continue
-        if speeds[-1] * direction < 0.0:        # turned: the half period is complete
-            break
-    else:
-        raise ShipSimError(f'the half-period equilibrium saw no turning point within '
-                           f'{max_time:g} s of simulated time.')
-    # The thesis averages the frames between the turning points (both ends included).
-    z_mean = float(np.mean(heights))
-    details = {'frames': frames, 'heights': np.array(heights),
-               'amplitude': 0.5 * (max(heights) - min(heights))}
+        sign = math.copysign(1.0, speeds[-1])
+        if direction != 0.0 and sign != direction:
+            turns.append(len(times) - 1)
+        direction = sign
+    t = np.array(times)
+    curve = CubicHermiteSpline(t, np.array(heights), np.array(speeds))
+    slope = curve.derivative()
+    ends = []
+    for index in turns[:2]:
+        if index == 0:
+            ends.append(t[0])
+            continue
+        roots = slope.roots(extrapolate=False)
+        inside = roots[(roots >= t[index - 1]) & (roots <= t[index])]
+        ends.append(float(inside[0]) if inside.size else 0.5 * (t[index - 1] + t[index]))
+    start, stop = ends
+    z_mean = float(curve.integrate(start, stop) / (stop - start))
+    first, last = turns[0], turns[1]
+    frame_mean = float(np.mean(heights[max(first - 1, 0):last + 1]))
+    details = {'frames': len(times) - 1, 'turning_times': (start, stop),
+               'frame_mean': frame_mean,
+               'amplitude': 0.5 * (max(heights[first:last + 1]) - min(heights[first:last + 1]))}
     return hydrostatic_report(hull, [position[0], position[1], z_mean], orientation, density,
                               gravity, sea_level, 'half_period', force_method, details)
 
 
 def _damped(config, hull, density, gravity, sea_level, force_method, max_time,
             kd: Optional[float] = None, angular: Optional[float] = None,
-            tolerance: float = 1e-6) -> EquilibriumReport:
+            tolerance: float = 1e-7) -> EquilibriumReport:
     """Thesis §3.5 method 2: kp = ki = 0, target velocity 0, large kd, angular damping."""
     from ship_sim.simulation import Simulation
     estimate = find_equilibrium(hull, density=density, gravity=gravity, sea_level=sea_level,
@@ -348,9 +374,11 @@ def _damped(config, hull, density, gravity, sea_level, force_method, max_time,
     if kd is None:
         kd = 2.0 * omega3                        # critical heave damping, per kg (1/s)
     if angular is None:
+        # omega decays at rate angular * steps (1/s): critical for the slowest of roll and
+        # pitch, so both settle at that rate.
         periods = [p for p in (estimate.roll_period, estimate.pitch_period) if p > 0]
-        omega = 2 * math.pi / min(periods) if periods else omega3
-        angular = min(0.5, 2.0 * omega / steps)  # ~critical roll damping per solver step
+        omega = 2 * math.pi / max(periods) if periods else omega3
+        angular = min(0.5, 2.0 * omega / steps)
     calm = _calm_config(config, density, gravity, sea_level, force_method).replace({
         'pid.enabled': True, 'pid.kp': 0.0, 'pid.ki': 0.0, 'pid.kd': kd,
         'pid.mass_normalized': True, 'pid.target_velocity': (0.0, 0.0, 0.0),

@@ -206,3 +206,83 @@ def test_cli_refuses_bad_export_path_with_exit_2(tmp_path):
     assert result.returncode == 2
     assert result.stderr.count('\n') == 1 and '--export-mesh' in result.stderr
     assert 'Traceback' not in result.stderr
+
+
+# --- the thesis' methods (§3.5) and the dynamics against the report ------------------------
+
+def calm(**extra) -> Config:
+    values = {'ocean.spectrum': 'flat', 'solver.substeps': 20, 'density': RHO, 'gravity': G}
+    values.update(extra)
+    return Config(values)
+
+
+def test_method1_half_period_matches_direct_solve():
+    """Box (an exact harmonic oscillator in heave): started 0.165 m low, at rest."""
+    cfg = box_config(**{'ocean.spectrum': 'flat', 'solver.substeps': 20,
+                        'hydrostatics.method': 'clipped', 'ship.initial_position': [0, 0, 0.1]})
+    direct = find_equilibrium(cfg)
+    rep = find_equilibrium(cfg, method='half_period')
+    draft = BOX_MASS / (RHO * L * B)
+    # Measured: 2.5e-6 m off the direct solve (Hermite interpolation of 20 Hz frames), on an
+    # amplitude of 0.165 m; the thesis' plain frame mean is 6.8e-3 m off (end samples).
+    assert rep.details['amplitude'] == pytest.approx(0.1647, abs=1e-3)
+    assert abs(rep.position[2] - direct.position[2]) < 1e-5
+    assert 1e-3 < abs(rep.details['frame_mean'] - direct.position[2]) < 2e-2
+    # Turning point to turning point is half the heave period 2 pi sqrt(T / g): measured 3e-5.
+    start, stop = rep.details['turning_times']
+    assert stop - start == pytest.approx(math.pi * math.sqrt(draft / G), rel=2e-4)
+    assert rep.method == 'half_period'
+
+
+@pytest.mark.parametrize('mesh, force_method', [('builtin:box', 'clipped'),
+                                                ('builtin:torus', 'centroid')])
+def test_method2_damping_matches_direct_solve(mesh, force_method):
+    """Thesis method 2 from a tilted, displaced start comes to rest at the direct pose."""
+    cfg = calm(**{'ship.mesh': mesh, 'hydrostatics.method': force_method,
+                  'ship.initial_position': [1.0, 2.0, 0.15],
+                  'ship.initial_orientation': [0.05, -0.03, 0.4]})
+    rep = find_equilibrium(cfg, method='damping')
+    direct = find_equilibrium(cfg.replace({'ship.initial_position': list(rep.position)}),
+                              yaw=rep.yaw)
+    # Measured: heave 1e-13 m (box), 2e-11 m (torus, the thesis' centroid rule); attitude
+    # 5e-8 rad (box roll), 5e-10 rad (torus); net force 1e-13 and 5e-10 of M g.
+    assert abs(rep.position[2] - direct.position[2]) < 1e-9
+    assert abs(rep.roll - direct.roll) < 5e-7 and abs(rep.pitch - direct.pitch) < 5e-7
+    assert np.linalg.norm(rep.residual_force) < 1e-8 * rep.mass * G
+    assert rep.yaw == pytest.approx(0.4, abs=0.05)
+
+
+def test_free_roll_and_heave_periods_match_the_report():
+    """The simulated box (clipped force) rolls at T4 = 2 pi k_xx / sqrt(g GM_T)."""
+    from scipy.spatial.transform import Rotation
+    from ship_sim.simulation import Simulation
+    cfg = calm(**{'ship.mesh': 'builtin:box', 'hydrostatics.method': 'clipped'})
+    rep = find_equilibrium(cfg)
+    sim = Simulation(cfg.replace({'ship.initial_position': list(rep.position),
+                                  'ship.initial_orientation': [0.02, 0.0, 0.0]}))
+    times, rolls = [], []
+    for _ in range(130):
+        state = sim.step(1)
+        times.append(state.time)
+        rolls.append(Rotation.from_quat(state.orientation).as_euler('xyz')[0])
+    times, rolls = np.array(times), np.array(rolls)
+    i = np.nonzero(np.diff(np.sign(rolls)))[0]
+    zeros = times[i] - rolls[i] * (times[i + 1] - times[i]) / (rolls[i + 1] - rolls[i])
+    period = 2.0 * np.mean(np.diff(zeros))
+    # Measured 1.0e-4 short: the wall-sided GZ stiffens with amplitude (1/2 BM tan^2 phi).
+    assert len(zeros) >= 3
+    assert period == pytest.approx(rep.roll_period, rel=3e-4)
+
+
+@pytest.mark.parametrize('mesh, force_method', [('builtin:torus', 'centroid'),
+                                                ('builtin:box', 'centroid'),
+                                                ('builtin:torus', 'clipped')])
+def test_start_at_equilibrium_stays_at_rest(mesh, force_method):
+    from ship_sim.simulation import Simulation
+    sim = Simulation(calm(**{'ship.mesh': mesh, 'hydrostatics.method': force_method,
+                             'ship.start_at_equilibrium': True}))
+    start = sim.state.position.copy()
+    state = sim.step(60)
+    # Measured 1e-14 m after 3 s: the compiled force balances at the pose found here.
+    assert np.linalg.norm(state.position - start) < 1e-9
+    assert np.linalg.norm(state.angular_velocity) < 1e-9
