@@ -236,7 +236,7 @@ def _grid(origin: np.ndarray, du: np.ndarray, dv: np.ndarray, nu: int, nv: int
 
 
 def cargo_mesh(edge: float) -> tuple[np.ndarray, np.ndarray]:
-    """Closed cargo-ship surface, triangles of edge ~``edge`` m (unwelded, any winding)."""
+    """Closed cargo-ship surface, triangles of edge ~``edge`` m, outward (not yet welded)."""
     depth = CARGO_DEPTH
     n_st = max(8, int(round(CARGO_LENGTH / edge)))
     xs = np.linspace(0.0, CARGO_LENGTH, n_st + 1)
@@ -258,7 +258,7 @@ def cargo_mesh(edge: float) -> tuple[np.ndarray, np.ndarray]:
     pieces = []
     mirror = np.array([1.0, -1.0, 1.0])
     for i in range(n_st):
-        pieces.append(_strip(sections[i], sections[i + 1]))  # port side
+        pieces.append(_strip(sections[i + 1], sections[i]))  # port side
         pieces.append(_strip(sections[i] * mirror, sections[i + 1] * mirror))  # starboard
         if i0 <= i < i1:
             pieces.append(_strip(decks[i][0], decks[i + 1][0]))
@@ -270,11 +270,11 @@ def cargo_mesh(edge: float) -> tuple[np.ndarray, np.ndarray]:
     nz, nx = max(1, int(round(house_height / edge))), i1 - i0
     along, up, across = (np.array([x1 - x0, 0.0, 0.0]), np.array([0.0, 0.0, house_height]),
                          np.array([0.0, -2.0 * w, 0.0]))
-    pieces += [_grid(np.array([x0, w, depth]), along, up, nx, nz),  # port wall
+    pieces += [_grid(np.array([x0, w, depth]), up, along, nz, nx),  # port wall
                _grid(np.array([x0, -w, depth]), along, up, nx, nz),  # starboard wall
                _grid(np.array([x0, w, depth]), across, up, k_mid, nz),  # aft wall
-               _grid(np.array([x1, w, depth]), across, up, k_mid, nz),  # front wall
-               _grid(np.array([x0, w, depth + house_height]), along, across, nx, k_mid)]
+               _grid(np.array([x1, w, depth]), up, across, nz, k_mid),  # front wall
+               _grid(np.array([x0, w, depth + house_height]), across, along, k_mid, nx)]
     offsets = np.cumsum([0] + [len(p) for p, _ in pieces])
     vertices = np.concatenate([p for p, _ in pieces])
     faces = np.concatenate([f + o for (_, f), o in zip(pieces, offsets)])

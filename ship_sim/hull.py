@@ -223,7 +223,10 @@ def clean_mesh(vertices: np.ndarray, faces: np.ndarray, weights: Optional[np.nda
         raise MeshError(f'{what} is not closed: it has {open_edges} boundary edges, and the '
                         f'hydrostatic force needs a watertight hull (close the holes in your '
                         f'modeller).')
-    trimesh.repair.fix_normals(mesh, multibody=True)
+    if mesh.is_winding_consistent:
+        trimesh.repair.fix_inversion(mesh, multibody=True)  # cheap: flip inside-out bodies
+    else:
+        trimesh.repair.fix_normals(mesh, multibody=True)  # graph walk (networkx), slower
     faces = np.asarray(mesh.faces, dtype=np.int64)
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
     if not mesh.is_winding_consistent:
