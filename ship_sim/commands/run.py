@@ -131,6 +131,6 @@ def run(args: argparse.Namespace, config: Config) -> int:
         for writer in reversed(opened):
             writer.close()
     if not args.quiet:
-        print(f"ship-sim run: {args.frames} frames ({args.frames / sim.frame_rate:g} s) "
+        print(f'ship-sim run: {args.frames} frames ({args.frames / sim.frame_rate:g} s) '
               f"written to '{out_dir}'.")
     return 0
