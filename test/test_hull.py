@@ -155,6 +155,16 @@ def test_inverted_and_inconsistent_winding_is_fixed(tmp_path):
         assert np.all(radial > 0.0), name  # every normal points away from the centre
 
 
+def test_each_body_of_a_multibody_mesh_is_turned_outward(tmp_path):
+    a, b = _sphere(), _sphere().apply_translation([6.0, 0.0, 0.0])
+    faces = np.concatenate([a.faces, b.faces[:, ::-1] + len(a.vertices)])  # b inside out
+    path = tmp_path / 'two.off'
+    trimesh.Trimesh(np.concatenate([a.vertices, b.vertices]), faces, process=False).export(path)
+    hull = load_hull(_config(mesh=str(path), mass=2.0))
+    assert hull.volume == pytest.approx(2.0 * a.volume, rel=1e-9)
+    np.testing.assert_allclose(hull.center_of_mass, [3.0, 0.0, 0.0], atol=1e-9)
+
+
 @pytest.mark.parametrize('ext', FORMATS)
 def test_garbage_bytes_are_refused(tmp_path, ext):
     path = tmp_path / f'garbage.{ext}'
