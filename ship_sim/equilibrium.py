@@ -95,12 +95,13 @@ class EquilibriumReport:
         return Rotation.from_quat(self.orientation).as_matrix()
 
     def as_dict(self) -> dict[str, Any]:
-        """The ``--json`` report: exactly :data:`REPORT_KEYS`; NaN (unstable) becomes None."""
+        """The ``--json`` report: exactly :data:`REPORT_KEYS`; NaN (unstable, dry) is None."""
         out: dict[str, Any] = {}
         for key in REPORT_KEYS:
             value = getattr(self, key)
             if isinstance(value, np.ndarray):
-                out[key] = [float(v) for v in value]
+                out[key] = ([float(v) for v in value] if np.all(np.isfinite(value))
+                            else None)
             else:
                 out[key] = float(value) if math.isfinite(value) else None
         return out

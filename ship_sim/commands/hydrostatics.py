@@ -43,7 +43,7 @@ def _table(report: EquilibriumReport, name: str) -> str:
         return '[' + ', '.join(f'{x:.4f}' for x in v) + ']'
 
     def num(value: float, fmt: str) -> str:
-        return format(value, fmt) if value == value else 'unstable'
+        return format(value, fmt) if value == value else 'n/a'
 
     rows = [
         ('hull', name, ''),
