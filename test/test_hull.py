@@ -236,6 +236,10 @@ def test_weights_in_stored_vertex_order_follow_the_welding(tmp_path):
     np.testing.assert_allclose(hull.vertex_weights, 0.5 + 0.25 * hull.vertices[:, 2],
                                atol=1e-6)
     assert hull.center_of_mass[2] > 0.1
+    # The same field written in the loaded hull's (welded) vertex order is accepted too.
+    np.save(weight_path, 0.5 + 0.25 * hull.vertices[:, 2])
+    again = load_hull(_config(mesh=str(path), mass=1.0, weights=str(weight_path)))
+    np.testing.assert_allclose(again.vertex_weights, hull.vertex_weights, atol=1e-6)
 
 
 def test_bad_weights_are_refused(tmp_path):
