@@ -76,6 +76,10 @@ STEP_BUDGET = 0.8
 # schedule is restarted (simulated time falls behind, it never jumps) and a warning is logged.
 MAX_LAG_FRAMES = 2
 WARN_PERIOD = 5.0  # s, throttle of repeated warnings
+# Parameters that set a PID target: changing one replaces a target that came on a topic.
+TARGET_PARAMETERS = frozenset({'pid.target_position', 'pid.target_velocity',
+                               'pid.heading.target', 'pid.trajectory_times',
+                               'pid.trajectory_positions'})
 # Parameters rclpy itself declares on every node.
 RCLPY_PARAMETERS = ('use_sim_time', 'start_type_description_service')
 
@@ -134,6 +138,32 @@ def _parameter_value(spec: Spec, value: Any) -> ParameterValue:
                      ros_value(spec, value)).get_parameter_value()
 
 
+def parameter_overrides(config: Config, only_changed: bool = True) -> list[Parameter]:
+    """``config`` as rclpy ``parameter_overrides`` (to build a node from a Config)."""
+    return [Parameter(spec.name, _ROS_TYPES[spec.kind], ros_value(spec, config[spec.name]))
+            for spec in PARAMETERS
+            if not only_changed or config[spec.name] != spec.coerce(spec.default)]
+
+
+def parameter_table() -> str:
+    """The README's parameter table (Markdown), generated from ``PARAMETERS``."""
+    rows = ['| parameter | type | default | unit | range | change | description |',
+            '|---|---|---|---|---|---|---|']
+    for spec in PARAMETERS:
+        default = spec.coerce(spec.default)
+        if spec.kind == DOUBLE_ARRAY:
+            default = '[' + ', '.join(f'{v:g}' for v in default) + ']'
+        elif spec.kind == STRING:
+            default = f"'{default}'"
+        elif spec.kind == BOOL:
+            default = str(default).lower()
+        limits = ', '.join(spec.choices) if spec.choices else spec.describe_range()
+        description = spec.description.replace('|', '/')
+        rows.append(f'| `{spec.name}` | {spec.kind} | {default} | {spec.unit} | {limits} | '
+                    f"{'read-only' if spec.read_only else 'live'} | {description} |")
+    return '\n'.join(rows)
+
+
 def stamp(seconds: float) -> Time:
     """``builtin_interfaces/Time`` of a simulation time (s)."""
     nanoseconds = int(round(seconds * 1e9))
@@ -184,11 +214,15 @@ class ShipSimNode(Node):
         :class:`~ship_sim.errors.ShipSimError` (one sentence) for a bad configuration.
         """
         super().__init__(node_name, **node_kwargs)
-        self.config = self._declare_parameters()
-        if simulation_factory is None:
-            from ship_sim.simulation import Simulation
-            simulation_factory = Simulation
-        self.simulation = simulation_factory(self.config)
+        try:
+            self.config = self._declare_parameters()
+            if simulation_factory is None:
+                from ship_sim.simulation import Simulation
+                simulation_factory = Simulation
+            self.simulation = simulation_factory(self.config)
+        except BaseException:
+            self.destroy_node()
+            raise
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = False
         self.rejected_targets = 0
@@ -202,6 +236,7 @@ class ShipSimNode(Node):
         self._achieved_rtf = 0.0
         self._frame_cost = 0.0  # s, exponential average of one step() call
         self._publish_cost = 0.0  # s, exponential average of one frame's state publishing
+        self.totals = {'frames': 0, 'step_seconds': 0.0, 'publish_seconds': 0.0}
 
         self.add_pre_set_parameters_callback(self._pre_set_parameters)
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -319,8 +354,9 @@ class ShipSimNode(Node):
         if 'real_time_factor' in changed:
             self._pacer.real_time_factor = new_config['real_time_factor']
             self._pacer.restart(self._now(), self.simulation.state.frame)
-        if 'pid.target_position' in changed or 'pid.target_velocity' in changed:
-            self._topic_target_wall = None  # the parameter target replaces a topic target
+        if changed & TARGET_PARAMETERS and self._topic_target_wall is not None:
+            self._clear_topic_targets()  # the newer parameter target wins over a topic one
+        self._instability = None  # a held, unstable run may continue with the new values
         self.get_logger().info('parameters set: ' + ', '.join(
             f'{name}={new_config[name]!r}' for name in sorted(changed)))
 
@@ -381,17 +417,23 @@ class ShipSimNode(Node):
         timeout = self.config['pid.target_timeout']
         if (timeout > 0.0 and self._topic_target_wall is not None
                 and wall - self._topic_target_wall > timeout):
-            self._topic_target_wall = None
-            self._restore_parameter_targets()
+            self._clear_topic_targets()
             self.get_logger().warning(
                 f'topic target not refreshed within pid.target_timeout = {timeout:g} s: back to '
                 'the parameter targets.', throttle_duration_sec=WARN_PERIOD)
 
-    def _restore_parameter_targets(self) -> None:
-        self.simulation.set_target(
-            position=self.config['pid.target_position'],
-            velocity=self.config['pid.target_velocity'],
-            yaw=self.config['pid.heading.target'])
+    def _clear_topic_targets(self) -> None:
+        """Back to the parameter targets (fixed or keyframed), keeping the motion."""
+        self._pending_target = None
+        self._topic_target_wall = None
+        clear = getattr(self.simulation, 'clear_targets', None)
+        if clear is not None:
+            clear()
+            return
+        # Simulation.reset() drops the set_target overrides; restore() brings the motion back.
+        snapshot = self.simulation.snapshot()
+        self.simulation.reset()
+        self.simulation.restore(snapshot)
 
     # ---------------------------------------------------------------- stepping
     def _now(self) -> float:
@@ -434,6 +476,7 @@ class ShipSimNode(Node):
     def _step_one(self) -> bool:
         """Advance one frame and publish; False when the state became unusable."""
         previous = self.simulation.state
+        snapshot = self.simulation.snapshot()
         started = time.perf_counter()
         try:
             state = self.simulation.step(1)
@@ -441,30 +484,34 @@ class ShipSimNode(Node):
         except InstabilityError as error:
             state, problem = None, str(error)
         elapsed = time.perf_counter() - started
+        self.totals['step_seconds'] += elapsed
         self._frame_cost = elapsed if self._frame_cost == 0.0 else (
             0.9 * self._frame_cost + 0.1 * elapsed)
         if problem:
+            self.simulation.restore(snapshot)  # the last good state, never the bad one
             self._on_instability(problem)
             return False
         self._last_good_state = state
         started = time.perf_counter()
         self._publish_frame(state, previous_time=previous.time)
         elapsed = time.perf_counter() - started
+        self.totals['frames'] += 1
+        self.totals['publish_seconds'] += elapsed
         self._publish_cost = elapsed if self._publish_cost == 0.0 else (
             0.9 * self._publish_cost + 0.1 * elapsed)
         return True
 
     def _on_instability(self, problem: str) -> None:
+        """Never publish a bad state: reset, pause or hold per ``on_instability``."""
         action = self.config['on_instability']
         self.get_logger().error(
-            f'simulation unstable at t = {self._last_good_state.time:.3f} s: {problem} '
-            f"(on_instability = '{action}'). Not published.")
+            f'simulation unstable after t = {self._last_good_state.time:.3f} s: {problem} '
+            f"(on_instability = '{action}'); that state was not published.")
         if action == 'reset':
             self._reset()
-        elif action == 'pause':
+        elif action == 'pause':  # at the last good state; ~/set_paused false retries
             self.paused = True
-            self._instability = problem
-        else:  # 'hold': keep the last good state on the topics, stop stepping until reset
+        else:  # 'hold': stay at the last good state until ~/reset or a parameter change
             self._instability = problem
 
     # ---------------------------------------------------------------- publishing
@@ -603,7 +650,6 @@ class ShipSimNode(Node):
         self._instability = None
         self._pending_target = None
         self._topic_target_wall = None
-        self._restore_parameter_targets()
         self._last_good_state = self.simulation.state
         self._status_sim = self.simulation.state.time
         self._pacer.restart(self._now(), self.simulation.state.frame)
@@ -623,7 +669,7 @@ class ShipSimNode(Node):
         if not request.data and self._instability is not None:
             response.success = False
             response.message = (f'cannot resume an unstable simulation ({self._instability}); '
-                                'call ~/reset first.')
+                                'call ~/reset or change a parameter first.')
             return response
         self.paused = bool(request.data)
         self._pacer.restart(self._now(), self.simulation.state.frame)
@@ -672,12 +718,9 @@ def _report_value(report: Any, key: str) -> Optional[Any]:
 
 
 def _unusable(state) -> Optional[str]:
-    """A sentence when a state must not be published (non-finite), else None."""
-    for name in ('position', 'orientation', 'velocity', 'angular_velocity', 'force', 'torque'):
-        values = getattr(state, name)
-        if not all(math.isfinite(float(v)) for v in values):
-            return f'the {name.replace("_", " ")} became non-finite'
-    return None
+    """A sentence when a state must not be published (non-finite or absurd), else None."""
+    return telemetry.state_problem(state.position, state.orientation, state.velocity,
+                                   state.angular_velocity, state.force, state.torque)
 
 
 def _fill_vector(target: Any, values: Sequence[float]) -> None:

@@ -1,0 +1,123 @@
+"""Node benchmark: the ROS 2 node at the thesis' settings, paced at real time.
+
+For ``builtin:torus`` and ``builtin:cargo`` (20 fps x 100 sub-steps, composition4, mild Ochi
+sea, default publishing: state topics every frame, wave grid 2 Hz, hull 1 Hz) the node runs
+at ``real_time_factor`` 1.0 in its own executor for a few wall seconds, with a subscriber on
+each state topic so publishing really serialises.  Printed: achieved real-time factor, CPU use
+(process CPU time / wall time, 1.0 = one core), the mean step cost per frame and the mean
+publishing cost per frame (state topics, /clock, and the amortised grid and hull), plus the
+cost of one wave-grid and one hull-marker message alone.  Nothing is asserted.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+from ship_sim.config import Config
+
+THESIS = {
+    'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
+    'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
+    'real_time_factor': 1.0, 'publish_rate': 0.0, 'wave_height_rate': 2.0, 'hull_rate': 1.0,
+    'status_period': 0.0, 'ship.mass': 0.0, 'ship.start_at_equilibrium': True,
+}
+
+
+def _measure(config: Config, seconds: float, domain: int) -> dict:
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from geometry_msgs.msg import PoseStamped, Twist, WrenchStamped
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import Image
+
+    from ship_sim.node import parameter_overrides, ShipSimNode, stamp, STATE_QOS
+
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    node = listener = None
+    try:
+        node = ShipSimNode(context=context, parameter_overrides=parameter_overrides(config))
+        listener = rclpy.create_node('bench_listener', context=context)
+        received = {'n': 0}
+
+        def count(msg) -> None:
+            received['n'] += 1
+        for msg_type, topic in ((PoseStamped, 'pose'), (Twist, 'twist'), (Odometry, 'odom'),
+                                (WrenchStamped, 'wrench'), (Image, 'wave_height')):
+            listener.create_subscription(msg_type, topic, count, STATE_QOS)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        executor.add_node(listener)
+        end = time.monotonic() + 1.0  # warm-up: discovery, first frames
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+        totals0 = dict(node.totals)
+        sim0, wall0, cpu0 = node.simulation.state.time, time.monotonic(), time.process_time()
+        end = wall0 + seconds
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+        wall = time.monotonic() - wall0
+        cpu = time.process_time() - cpu0
+        frames = node.totals['frames'] - totals0['frames']
+        result = {
+            'rtf': (node.simulation.state.time - sim0) / wall,
+            'cpu': cpu / wall,
+            'step_ms': 1e3 * (node.totals['step_seconds'] - totals0['step_seconds'])
+            / max(frames, 1),
+            'publish_ms': 1e3 * (node.totals['publish_seconds'] - totals0['publish_seconds'])
+            / max(frames, 1),
+            'frames': frames, 'received': received['n'],
+        }
+        now = node.simulation.state.time
+        started = time.perf_counter()
+        for _ in range(5):
+            node._publish_wave_height(now, stamp(now))
+        result['grid_ms'] = 1e3 * (time.perf_counter() - started) / 5
+        started = time.perf_counter()
+        for _ in range(5):
+            node._publish_hull(stamp(now))
+        result['hull_ms'] = 1e3 * (time.perf_counter() - started) / 5
+        started = time.perf_counter()
+        for _ in range(100):
+            node._publish_state(node.simulation.state, stamp(now))
+        result['state_ms'] = 1e3 * (time.perf_counter() - started) / 100
+        result['triangles'] = len(node.simulation.hull.faces)
+        return result
+    finally:
+        for item in (listener, node):
+            if item is not None:
+                item.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def run(config: Config, args: argparse.Namespace) -> None:
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    seconds = 3.0 if getattr(args, 'quick', False) else 10.0
+    try:
+        import domain_coordinator
+        allocation = domain_coordinator.domain_id()
+    except ImportError:  # a ROS install without it: the environment's domain
+        allocation = None
+    domain = allocation.__enter__() if allocation is not None else int(
+        os.environ.get('ROS_DOMAIN_ID', '0'))
+    try:
+        print(f'node at real_time_factor 1.0, {seconds:g} s wall each (20 fps x 100 substeps, '
+              'composition4, mild Ochi sea, default publishing):')
+        print(f"{'hull':<15}{'triangles':>10}{'RTF':>7}{'CPU':>7}{'step ms':>9}"
+              f"{'pub ms':>8}{'state ms':>9}{'grid ms':>9}{'hull ms':>9}")
+        for mesh in ('builtin:torus', 'builtin:cargo'):
+            values = dict(THESIS, **{'ship.mesh': mesh})
+            result = _measure(config.replace(values), seconds, domain)
+            print(f"{mesh:<15}{result['triangles']:>10}{result['rtf']:>7.2f}"
+                  f"{result['cpu']:>7.2f}{result['step_ms']:>9.2f}{result['publish_ms']:>8.3f}"
+                  f"{result['state_ms']:>9.3f}{result['grid_ms']:>9.2f}"
+                  f"{result['hull_ms']:>9.2f}", flush=True)
+        print('RTF = simulated s per wall s; CPU = process CPU s per wall s (1.0 = one core); '
+              'step = one compiled frame; pub = all publishing per frame (amortised); '
+              'state = pose+twist+odom+wrench once; grid = one 32FC1 wave_height; hull = one '
+              'marker.')
+    finally:
+        if allocation is not None:
+            allocation.__exit__(None, None, None)
