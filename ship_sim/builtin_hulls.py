@@ -236,45 +236,46 @@ def _grid(origin: np.ndarray, du: np.ndarray, dv: np.ndarray, nu: int, nv: int
 
 
 def cargo_mesh(edge: float) -> tuple[np.ndarray, np.ndarray]:
-    """Closed cargo-ship surface, triangles of edge ~``edge`` m, outward (not yet welded)."""
+    """Closed cargo-ship surface, triangles of edge ~``edge`` m, outward (not yet welded).
+
+    The port half (y >= 0) is built and mirrored, so the mesh is exactly symmetric.
+    """
     depth = CARGO_DEPTH
     n_st = max(8, int(round(CARGO_LENGTH / edge)))
     xs = np.linspace(0.0, CARGO_LENGTH, n_st + 1)
     i0, i1 = int(round(HOUSE[0] * n_st)), int(round(HOUSE[1] * n_st))
     w, house_height = HOUSE[2], HOUSE[3]
-    k_mid = max(1, int(round(2.0 * w / edge)))
+    k_mid = max(1, int(round(w / edge)))
     sections, decks = [], []
     for i, x in enumerate(xs):
         yz = _half_section(x / CARGO_LENGTH, edge)
         sections.append(np.column_stack([np.full(len(yz), x), yz]))
         a = yz[0, 0]
-        if i0 <= i <= i1:  # deck rows split around the deckhouse footprint
-            port = np.linspace(a, w, max(1, int(round((a - w) / edge))) + 1)
-            parts = [port, np.linspace(w, -w, k_mid + 1), -port[::-1]]
+        if i0 <= i <= i1:  # half deck rows split at the deckhouse wall
+            parts = [np.linspace(a, w, max(1, int(round((a - w) / edge))) + 1),
+                     np.linspace(w, 0.0, k_mid + 1)]
         else:
-            parts = [np.linspace(a, -a, max(1, int(round(2.0 * a / edge))) + 1)]
+            parts = [np.linspace(a, 0.0, max(1, int(round(a / edge))) + 1)]
         decks.append([np.column_stack([np.full(len(p), x), p, np.full(len(p), depth)])
                       for p in parts])
     pieces = []
-    mirror = np.array([1.0, -1.0, 1.0])
     for i in range(n_st):
-        pieces.append(_strip(sections[i + 1], sections[i]))  # port side
-        pieces.append(_strip(sections[i] * mirror, sections[i + 1] * mirror))  # starboard
+        pieces.append(_strip(sections[i + 1], sections[i]))  # side
         if i0 <= i < i1:
-            pieces.append(_strip(decks[i][0], decks[i + 1][0]))
-            pieces.append(_strip(decks[i][-1], decks[i + 1][-1]))
+            pieces.append(_strip(decks[i][0], decks[i + 1][0]))  # deck beside the house
         else:
             pieces.append(_strip(*(np.concatenate([d[0]] + [p[1:] for p in d[1:]])
                                    for d in (decks[i], decks[i + 1]))))
     x0, x1 = xs[i0], xs[i1]
     nz, nx = max(1, int(round(house_height / edge))), i1 - i0
     along, up, across = (np.array([x1 - x0, 0.0, 0.0]), np.array([0.0, 0.0, house_height]),
-                         np.array([0.0, -2.0 * w, 0.0]))
-    pieces += [_grid(np.array([x0, w, depth]), up, along, nz, nx),  # port wall
-               _grid(np.array([x0, -w, depth]), along, up, nx, nz),  # starboard wall
+                         np.array([0.0, -w, 0.0]))
+    pieces += [_grid(np.array([x0, w, depth]), up, along, nz, nx),  # side wall
                _grid(np.array([x0, w, depth]), across, up, k_mid, nz),  # aft wall
                _grid(np.array([x1, w, depth]), up, across, nz, k_mid),  # front wall
                _grid(np.array([x0, w, depth + house_height]), across, along, k_mid, nx)]
+    mirror = np.array([1.0, -1.0, 1.0])
+    pieces += [(points * mirror, faces[:, ::-1]) for points, faces in pieces]  # starboard
     offsets = np.cumsum([0] + [len(p) for p, _ in pieces])
     vertices = np.concatenate([p for p, _ in pieces])
     faces = np.concatenate([f + o for (_, f), o in zip(pieces, offsets)])

@@ -108,6 +108,17 @@ def test_cargo_is_a_closed_even_mesh(cargo):
     np.testing.assert_allclose(render.bounds, mesh.bounds, atol=1.0)
 
 
+def test_cargo_is_mirror_symmetric(cargo):
+    mirrored = cargo.vertices * np.array([1.0, -1.0, 1.0])
+    order = np.lexsort(cargo.vertices.T.round(9))
+    np.testing.assert_allclose(mirrored[np.lexsort(mirrored.T.round(9))],
+                               cargo.vertices[order], atol=1e-9)
+    hull = load_hull(Config().replace({'ship.mesh': 'builtin:cargo'}))
+    assert abs(hull.center_of_mass[1]) < 1e-9
+    assert abs(hull.inertia[0, 1]) < 1e-9 * hull.inertia[0, 0]
+    assert abs(hull.inertia[1, 2]) < 1e-9 * hull.inertia[0, 0]
+
+
 def test_cargo_dimensions_draft_and_block_coefficient(cargo):
     lo, hi = cargo.vertices.min(axis=0), cargo.vertices.max(axis=0)
     assert 150.0 <= hi[0] - lo[0] <= 180.0 and 25.0 <= hi[1] - lo[1] <= 28.0
