@@ -31,9 +31,12 @@ LUMA = np.array([0.2126, 0.7152, 0.0722])
 WELD_TOLERANCE = 1e-9
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Hull:
-    """A rigid hull: simulation mesh, centroid particles and masses, and a render mesh."""
+    """A rigid hull: simulation mesh, centroid particles and masses, and a render mesh.
+
+    Equality and hashing are by identity (arrays have no single truth value).
+    """
 
     name: str
     vertices: np.ndarray  # (V, 3) float64, model frame (x bow, y port, z up), m
