@@ -17,8 +17,13 @@ topic                  type                               when
 ``/wrench``            geometry_msgs/msg/WrenchStamped    same (hydrostatic, about the COM)
 ``/wave_height``       sensor_msgs/msg/Image (32FC1)      ``wave_height_rate``
 ``/wave_height/info``  nav_msgs/msg/MapMetaData           once (transient local)
-``/hull``              visualization_msgs/msg/Marker      ``hull_rate``
+``/hull``              visualization_msgs/msg/Marker      ``hull_rate`` (transient local)
+``/tf``                tf2_msgs/msg/TFMessage             with ``/pose``: frame_id -> child
 =====================  =================================  ==================================
+
+Schedules follow the node: the first frame publishes everything, later frames publish a
+topic of rate r when an instant k / r lies in (previous time, time].  The node's
+``/diagnostics`` (wall-clock status) has no offline counterpart and is not recorded.
 """
 from __future__ import annotations
 
@@ -66,8 +71,12 @@ TOPICS: dict[str, tuple[str, Qos]] = {
     '/wrench': ('geometry_msgs/msg/WrenchStamped', offered_qos()),
     '/wave_height': ('sensor_msgs/msg/Image', offered_qos()),
     '/wave_height/info': ('nav_msgs/msg/MapMetaData', offered_qos(transient_local=True)),
-    '/hull': ('visualization_msgs/msg/Marker', offered_qos()),
+    '/hull': ('visualization_msgs/msg/Marker', offered_qos(transient_local=True)),
+    '/tf': ('tf2_msgs/msg/TFMessage', offered_qos()),
 }
+# The node's hull marker: namespace = node name, this colour (r, g, b, a).
+HULL_NAMESPACE = 'ship_sim'
+HULL_COLOR = (0.75, 0.3, 0.2, 1.0)
 
 
 def nanoseconds(seconds: float) -> int:
@@ -194,14 +203,26 @@ def grid_info_message(grid_size: int, patch_size: float, sea_level: float,
         height=geometry.height, origin=_pose(geometry.origin, (0.0, 0.0, 0.0, 1.0)))
 
 
-def hull_message(points: np.ndarray, time_ns: int, frame_id: str) -> Any:
-    """TRIANGLE_LIST marker of world-frame corner points (3 per face)."""
+def tf_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
+    x, y, z, w = (float(v) for v in state.orientation)
+    transform = _T['geometry_msgs/msg/TransformStamped'](
+        header=_header(time_ns, frame_id), child_frame_id=child_frame_id,
+        transform=_T['geometry_msgs/msg/Transform'](
+            translation=_vector(state.position),
+            rotation=_T['geometry_msgs/msg/Quaternion'](x=x, y=y, z=z, w=w)))
+    return _T['tf2_msgs/msg/TFMessage'](transforms=[transform])
+
+
+def hull_message(points: np.ndarray, time_ns: int, frame_id: str,
+                 namespace: str = HULL_NAMESPACE) -> Any:
+    """TRIANGLE_LIST marker of world-frame corner points (3 per face), as the node's."""
     marker = _T['visualization_msgs/msg/Marker']
+    r, g, b, a = HULL_COLOR
     return marker(
-        header=_header(time_ns, frame_id), ns='hull', id=0, type=marker.TRIANGLE_LIST,
+        header=_header(time_ns, frame_id), ns=namespace, id=0, type=marker.TRIANGLE_LIST,
         action=marker.ADD, pose=_pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)),
         scale=_vector((1.0, 1.0, 1.0)),
-        color=_T['std_msgs/msg/ColorRGBA'](r=0.8, g=0.8, b=0.8, a=1.0),
+        color=_T['std_msgs/msg/ColorRGBA'](r=r, g=g, b=b, a=a),
         lifetime=_T['builtin_interfaces/msg/Duration'](sec=0, nanosec=0), frame_locked=False,
         points=[_point(p) for p in points], colors=[], texture_resource='',
         texture=_T['sensor_msgs/msg/CompressedImage'](
@@ -228,7 +249,7 @@ class RateGate:
             return True
         if self.rate <= 0:
             return False
-        tick = math.floor(float(time) * self.rate + 1e-6)
+        tick = math.floor(float(time) * self.rate + 1e-9)
         if self._last is None or tick > self._last:
             self._last = tick
             return True
@@ -258,9 +279,9 @@ class BagWriter:
         self.hull_gate = RateGate(config['hull_rate'])
         self.clock = bool(config['publish_clock'])
         for name, (msgtype, qos) in TOPICS.items():
-            if name == '/clock':
-                if self.clock:
-                    self.bag.add_topic('/clock', msgtype, [qos])
+            if name in ('/clock', '/tf'):
+                if name == '/tf' or self.clock:
+                    self.bag.add_topic(name, msgtype, [qos])
                 continue
             if name.startswith('/wave_height') and config['wave_height_rate'] <= 0:
                 continue
@@ -280,6 +301,8 @@ class BagWriter:
             bag.write(self.topic('odom'), odometry_message(
                 state, time_ns, self.frame_id, self.child_frame_id), time_ns)
             bag.write(self.topic('wrench'), wrench_message(state, time_ns, self.frame_id),
+                      time_ns)
+            bag.write('/tf', tf_message(state, time_ns, self.frame_id, self.child_frame_id),
                       time_ns)
         if self.grid_gate.due(state.time):
             ocean = self.sim.ocean
