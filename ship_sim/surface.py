@@ -11,6 +11,7 @@ times (heights and their time derivatives), bilinear and periodic in space.
 """
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any, Optional
 
@@ -61,10 +62,6 @@ class OceanSurface:
         sentence = spectra._check_patch(config)
         if sentence:
             raise ParameterError(sentence)
-        if config['ocean.choppiness'] != 0.0:
-            raise ParameterError(
-                "parameter 'ocean.choppiness' expects 0: choppy displacement is not implemented "
-                'yet (deferred), so only the plain height field is available.')
         self.config = config
         self.gravity = float(config['gravity'])
         self.depth = float(config['ocean.depth'])
@@ -74,6 +71,7 @@ class OceanSurface:
         self.sea_level = float(config['ocean.sea_level'])
         self.seed = int(config['ocean.seed'])
         self.wind_direction = float(config['ocean.wind_direction'])
+        self.choppiness = float(config['ocean.choppiness'])
         self.spectrum = spectra.spectrum_from_config(config)
         self.spreading = spectra.spreading_from_config(config, self.spectrum)
         self.is_flat = self.spectrum.m0 <= 0.0
@@ -94,21 +92,36 @@ class OceanSurface:
         self.mode_variance = variance
 
         # thesis (2.16): h0 = (xi_r + i xi_i)/sqrt(2) sqrt(P), xi ~ N(0, 1), seeded.
+        # (the thesis' "(xi_r + xi_i)" is the complex number xi_r + i xi_i.)
         rng = np.random.default_rng(self.seed)
         xi = rng.standard_normal((2, n, n))
-        h0 = (xi[0] + 1j * xi[1]) * np.sqrt(variance / 2.0)
+        self._set_amplitudes((xi[0] + 1j * xi[1]) * np.sqrt(variance / 2.0))
+
+    def _set_amplitudes(self, h0: np.ndarray) -> None:
+        n = self.grid_size
+        h0 = np.array(h0, dtype=np.complex128)
+        if h0.shape != (n, n):
+            raise ParameterError(f'amplitudes h0 expect shape ({n}, {n}), got {h0.shape}.')
+        self.h0 = h0
         h0_minus = np.roll(np.flip(h0, (0, 1)), 1, (0, 1))           # h0(-k)
         # thesis (2.17) with the sign flipped so that waves run along +k (downwind):
         # h(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}.
-        self.h0 = h0
         self._a = h0
         self._b = np.conj(h0_minus)
         half = n // 2 + 1
         self._a_half = np.ascontiguousarray(self._a[:, :half])
         self._b_half = np.ascontiguousarray(self._b[:, :half])
         self._omega_half = np.ascontiguousarray(self.omega[:, :half])
+        self.is_flat = not np.any(h0)
         self._cache_t: Optional[float] = None
         self._cache_grid: Optional[np.ndarray] = None
+
+    def with_amplitudes(self, h0: np.ndarray) -> 'OceanSurface':
+        """A copy of this surface with Tessendorf amplitudes ``h0`` ((N, N) complex, fftfreq
+        order), e.g. a single mode; the spectrum attributes still describe the original."""
+        other = copy.copy(self)
+        other._set_amplitudes(h0)
+        return other
 
     # --- spectrum on the grid --------------------------------------------------------------
     def variance_spectrum(self, kx: Any, ky: Any, resolution: Any = None) -> np.ndarray:
@@ -175,6 +188,8 @@ class OceanSurface:
         n = self.grid_size
         if self.is_flat:
             return np.zeros((n, n))
+        if self.choppiness != 0.0:
+            return self._choppy(t)[0]
         e = np.exp(-1j * self._omega_half * t)
         spec = self._a_half * e + self._b_half * np.conj(e)        # thesis (2.17)
         return fft.irfft2(spec, s=(n, n), norm='forward')          # thesis (2.18)
@@ -189,12 +204,63 @@ class OceanSurface:
         n = self.grid_size
         if self.is_flat:
             return np.zeros((n, n)), np.zeros((n, n))
+        if self.choppiness != 0.0:
+            return self._choppy(t)
         e = np.exp(-1j * self.omega * t)
         a, b = self._a * e, self._b * np.conj(e)
         rate = -1j * self.omega * (a - b)                              # dH/dt
         both = (a + b) + 1j * rate
         z = fft.ifft2(both, norm='forward')
         return np.ascontiguousarray(z.real), np.ascontiguousarray(z.imag)
+
+    def lagrangian_fields(self, t: float, with_rate: bool = True) -> dict[str, np.ndarray]:
+        """Fields on the undisplaced (Lagrangian) grid: ``eta``, displacement ``dx``, ``dy``
+        (m), with ``with_rate`` also ``eta_t``, ``dx_t``, ``dy_t``, the slopes ``eta_x``,
+        ``eta_y`` and the displacement gradient ``jxx``, ``jxy``, ``jyy``; one batched inverse
+        FFT (two real fields per complex transform).
+
+        The choppy displacement is ``D = sum i (k/|k|) h(k, t) e^{i k.x}`` (Tessendorf 2001,
+        eq. 44, with the sign chosen so that ``x + lambda D`` sharpens the crests as in a
+        Gerstner wave: for ``eta = a cos(kx)`` it is ``D = -a sin(kx)``).
+        """
+        t = self._check_time(t)
+        e = np.exp(-1j * self.omega * t)
+        a, b = self._a * e, self._b * np.conj(e)
+        h = a + b
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ux = np.where(self.k > 0.0, self.kx / self.k, 0.0)
+            uy = np.where(self.k > 0.0, self.ky / self.k, 0.0)
+        dx, dy = 1j * ux * h, 1j * uy * h
+        if not with_rate:
+            z = fft.ifft2(np.stack([h + 1j * dx, dy]), norm='forward')
+            return {'eta': z[0].real, 'dx': z[0].imag, 'dy': z[1].real}
+        ht = -1j * self.omega * (a - b)
+        specs = np.stack([h + 1j * ht,
+                          dx + 1j * dy,
+                          1j * ux * ht + 1j * (1j * uy * ht),
+                          1j * self.kx * h + 1j * (1j * self.ky * h),
+                          1j * self.kx * dx + 1j * (1j * self.ky * dy),
+                          1j * self.ky * dx])
+        z = fft.ifft2(specs, norm='forward')
+        return {'eta': z[0].real, 'eta_t': z[0].imag, 'dx': z[1].real, 'dy': z[1].imag,
+                'dx_t': z[2].real, 'dy_t': z[2].imag, 'eta_x': z[3].real, 'eta_y': z[3].imag,
+                'jxx': z[4].real, 'jyy': z[4].imag, 'jxy': z[5].real}
+
+    def _choppy(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Eulerian heights (and rates) at the grid nodes of the displaced surface.
+
+        Each node X solves ``x + lambda D(x) = X`` by Newton's method (bilinear D, the
+        spectral gradient as Jacobian); the height there is ``eta(x)`` and its rate at fixed
+        X is ``eta_t + grad eta . dx/dt`` with ``(I + lambda J) dx/dt = -lambda D_t``.
+        """
+        f = self.lagrangian_fields(t, with_rate=True)
+        n = self.grid_size
+        fields = np.stack([f[name] for name in _CHOPPY_FIELDS], axis=-1)   # (N, N, 11)
+        eta = np.empty((n, n))
+        rate = np.empty((n, n))
+        _invert_displacement(fields, self.choppiness, self.cell_size, CHOPPY_ITERATIONS,
+                             eta, rate)
+        return eta, rate
 
     def sample(self, x: Any, y: Any, t: float) -> np.ndarray:
         """World heights (m, including sea_level) at world ``x``, ``y`` (m) and time ``t``.
@@ -208,6 +274,62 @@ class OceanSurface:
             self._cache_grid = self.height_grid(t)
             self._cache_t = t
         return bilinear(self._cache_grid, self.cell_size, x, y) + self.sea_level
+
+
+#: Newton iterations inverting the choppy displacement at each grid node.
+CHOPPY_ITERATIONS = 6
+_CHOPPY_FIELDS = ('eta', 'eta_t', 'dx', 'dy', 'dx_t', 'dy_t', 'eta_x', 'eta_y', 'jxx', 'jxy',
+                  'jyy')
+
+
+@njit(cache=True, nogil=True)
+def _invert_displacement(fields: np.ndarray, lam: float, cell: float, iterations: int,
+                         eta_out: np.ndarray, rate_out: np.ndarray) -> None:
+    n = fields.shape[0]
+    mask = n - 1
+    val = np.empty(11)
+    for i in range(n):
+        for j in range(n):
+            big_x = j * cell
+            big_y = i * cell
+            x = big_x
+            y = big_y
+            for it in range(iterations + 1):
+                u = x / cell
+                v = y / cell
+                fu = math.floor(u)
+                fv = math.floor(v)
+                ax = u - fu
+                ay = v - fv
+                j0 = np.int64(fu) & mask
+                i0 = np.int64(fv) & mask
+                j1 = (j0 + 1) & mask
+                i1 = (i0 + 1) & mask
+                w00 = (1.0 - ax) * (1.0 - ay)
+                w01 = ax * (1.0 - ay)
+                w10 = (1.0 - ax) * ay
+                w11 = ax * ay
+                last = it == iterations
+                for f in range(11):
+                    if last or f == 2 or f == 3 or f >= 8:   # Newton needs D and J only
+                        val[f] = (w00 * fields[i0, j0, f] + w01 * fields[i0, j1, f]
+                                  + w10 * fields[i1, j0, f] + w11 * fields[i1, j1, f])
+                a11 = 1.0 + lam * val[8]
+                a12 = lam * val[9]
+                a22 = 1.0 + lam * val[10]
+                det = max(a11 * a22 - a12 * a12, 1e-3)   # folding: keep the step bounded
+                if last:
+                    vx = -lam * val[4]
+                    vy = -lam * val[5]
+                    xdot = (a22 * vx - a12 * vy) / det
+                    ydot = (a11 * vy - a12 * vx) / det
+                    eta_out[i, j] = val[0]
+                    rate_out[i, j] = val[1] + val[6] * xdot + val[7] * ydot
+                else:
+                    rx = x + lam * val[2] - big_x
+                    ry = y + lam * val[3] - big_y
+                    x -= (a22 * rx - a12 * ry) / det
+                    y -= (a11 * ry - a12 * rx) / det
 
 
 def bilinear(grid: np.ndarray, cell: float, x: Any, y: Any) -> np.ndarray:

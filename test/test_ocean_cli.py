@@ -90,7 +90,7 @@ def test_human_summary(capsys):
     (['--time', 'inf'], '--time'),
     (['--set', 'ocean.patch_size=100'], "'ocean.patch_size'"),
     (['--set', 'ocean.grid_size=100'], "'ocean.grid_size'"),
-    (['--set', 'ocean.choppiness=0.5'], "'ocean.choppiness'"),
+    (['--set', 'ocean.choppiness=5'], "'ocean.choppiness'"),
 ])
 def test_bad_values_one_sentence(capsys, argv, word):
     assert cli.main(['ocean', *SETS, *argv]) == 2

@@ -7,9 +7,9 @@ import sys
 
 import numpy as np
 import pytest
+from scipy import optimize
 
 from ship_sim.config import Config
-from ship_sim.errors import ParameterError
 from ship_sim.surface import bilinear, interpolated_height, interpolated_heights, OceanSurface
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -220,6 +220,51 @@ def test_numba_sampler_matches_numpy_and_time_interpolation():
                                                x[0], y[0])), abs=1e-5)
 
 
-def test_choppiness_refused():
-    with pytest.raises(ParameterError, match='choppiness'):
-        make(choppiness=1.0)
+def _trochoid(a, k, w, lam, big_x, t):
+    """Gerstner/trochoid wave: x - lam a sin(kx - wt) = X, eta = a cos(kx - wt); and its rate."""
+    heights, rates = [], []
+    for xe in big_x:
+        x = optimize.brentq(lambda x: x - lam * a * math.sin(k * x - w * t) - xe,
+                            xe - lam * a - 1.0, xe + lam * a + 1.0, xtol=1e-14)
+        phase = k * x - w * t
+        xdot = -lam * a * w * math.cos(phase) / (1.0 - lam * a * k * math.cos(phase))
+        heights.append(a * math.cos(phase))
+        rates.append(-a * math.sin(phase) * (k * xdot - w))
+    return np.array(heights), np.array(rates)
+
+
+def test_choppy_single_mode_is_a_trochoid():
+    ocean = make(choppiness=1.0)
+    n = ocean.grid_size
+    h0 = np.zeros((n, n), complex)
+    a = 1.0
+    h0[0, 4] = a / 2                        # eta = a cos(k x - w t), k along +x
+    single = ocean.with_amplitudes(h0)
+    k, w = single.k[0, 4], single.omega[0, 4]
+    single.choppiness = 0.6 / (a * k)       # steepness lambda a k = 0.6
+    t = 1.3
+    eta, rate = single.height_and_rate(t)
+    x_nodes = np.arange(n) * single.cell_size
+    exact, exact_rate = _trochoid(a, k, w, single.choppiness, x_nodes, t)
+    np.testing.assert_allclose(eta[0], exact, atol=0.03 * a)     # bilinear, 16 cells/wave
+    np.testing.assert_allclose(eta[17], eta[0], atol=1e-12)       # long-crested along y
+    assert np.max(np.abs(a * np.cos(k * x_nodes - w * t) - exact)) > 0.4 * a   # really choppy
+    np.testing.assert_allclose(rate[0], exact_rate, atol=0.05 * a * w)
+    # Eulerian statistics of a trochoid of steepness c = lambda a k (weight 1 - c cos phi):
+    # mean level -c a / 2, and sharp crests / flat troughs give a positive centred third
+    # moment a^3 (3c/8 - c^3/4)
+    c = 0.6
+    assert np.mean(eta[0]) == pytest.approx(-c * a / 2, abs=0.01 * a)
+    centred = np.mean((eta[0] - np.mean(eta[0])) ** 3)
+    assert centred == pytest.approx(a ** 3 * (3 * c / 8 - c ** 3 / 4), abs=0.02 * a ** 3)
+
+
+def test_choppy_sea_rate_and_zero_choppiness():
+    plain = make()
+    np.testing.assert_array_equal(plain.height_grid(2.0), make(choppiness=0.0).height_grid(2.0))
+    choppy = make(choppiness=1.0)
+    eta, rate = choppy.height_and_rate(2.0)
+    assert np.max(np.abs(eta - plain.height_grid(2.0))) > 0.01
+    dt = 1e-4
+    fd = (choppy.height_grid(2.0 + dt) - choppy.height_grid(2.0 - dt)) / (2 * dt)
+    assert np.sqrt(np.mean((fd - rate) ** 2)) < 0.03 * np.sqrt(np.mean(rate ** 2))

@@ -1,8 +1,9 @@
 """Ocean benchmark: one grid at N = 256 and 512, 10,000 samples, and the sampler's error.
 
 Printed (nothing asserted): construction time of the OceanSurface, time of one
-``height_grid`` (one real inverse FFT) and one ``height_and_rate`` (one complex inverse FFT),
-time to sample 10,000 points with the numpy sampler (``OceanSurface.sample``, bilinear, grid
+``height_grid`` (one real inverse FFT), one ``height_and_rate`` (one complex inverse FFT) and
+one choppy ``height_and_rate`` (batched FFT of 11 fields plus the per-node inversion), time to
+sample 10,000 points with the numpy sampler (``OceanSurface.sample``, bilinear, grid
 cached) and with the numba sampler (``interpolated_heights``: cubic Hermite in time, bilinear in
 space) for points spread over 2 km and for points inside a 150 m x 30 m ship footprint.  Then,
 at the configured sea and ``solver.frame_rate``, the error of the solver's sampler: time
@@ -59,8 +60,12 @@ def run(config: Config, args: argparse.Namespace) -> None:
         build = time.perf_counter() - start
         grid = _best(lambda: ocean.height_grid(1.234), repeats)
         both = _best(lambda: ocean.height_and_rate(1.234), repeats)
+        choppy = OceanSurface(config.replace({'ocean.grid_size': n, 'ocean.choppiness': 1.0}))
+        choppy.height_and_rate(0.0)   # compile / load from cache
+        chop = _best(lambda: choppy.height_and_rate(1.234), max(repeats // 3, 1))
         print(f'N = {n}: build {build * 1e3:.1f} ms, height_grid {grid * 1e3:.2f} ms, '
-              f'height_and_rate {both * 1e3:.2f} ms')
+              f'height_and_rate {both * 1e3:.2f} ms, choppy (lambda 1) height_and_rate '
+              f'{chop * 1e3:.1f} ms')
         ocean.sample(0.0, 0.0, 2.0)   # cache the grid at t = 2
         e0, r0 = ocean.height_and_rate(2.0)
         e1, r1 = ocean.height_and_rate(2.05)
