@@ -311,15 +311,13 @@ def load_hull(config: Config) -> Hull:
                                          f"ship.weights file '{weights_spec}'")
         else:
             raise MeshError(_bad_painting(weights_spec, name, {'uniform': None}))
-        welded_count = None
         if raw_weights is not None and len(raw_weights) != len(raw_vertices):
             # Also accept weights in the welded vertex order (e.g. written from a Hull).
-            welded_count = len(_weld(raw_vertices, raw_faces)[0])
-            if len(raw_weights) != welded_count:
+            welded, _, mapping = _weld(raw_vertices, raw_faces)
+            if len(raw_weights) != len(welded):
                 raise MeshError(f"ship.weights '{weights_spec}' has {len(raw_weights)} weights "
                                 f"but ship.mesh file '{name}' has {len(raw_vertices)} vertices "
-                                f'as stored ({welded_count} after welding).')
-            _, _, mapping = _weld(raw_vertices, raw_faces)
+                                f'as stored ({len(welded)} after welding).')
             raw_weights = raw_weights[mapping]
         vertices, faces, weights = clean_mesh(raw_vertices * scale, raw_faces, raw_weights,
                                               f"ship.mesh file '{name}'")
