@@ -129,18 +129,35 @@ def test_modes_follow_dispersion_relation(depth):
         assert np.max(np.abs(omega / np.sqrt(g * k) - 1)) > 0.01
 
 
-def test_single_crest_moves_at_phase_speed():
-    # the strongest mode alone: its crest moves along +k at c = omega / k
-    ocean = make(spectrum='jonswap', spreading='cos2', depth=0.0, wind_direction=0.0)
-    f0 = np.fft.fft2(ocean.height_grid(0.0))
-    half = np.where(ocean.kx > 0, np.abs(f0), 0.0)
-    m, n = np.unravel_index(np.argmax(half), half.shape)
-    k = ocean.k[m, n]
-    dt = 0.7
-    phases = [np.angle(np.fft.fft2(ocean.height_grid(t))[m, n]) for t in (0.0, dt)]
-    # crest position along k-hat: x_c = -phase / k
-    shift = -((phases[1] - phases[0] + math.pi) % (2 * math.pi) - math.pi) / k
-    assert shift / dt == pytest.approx(math.sqrt(9.8 / k), rel=1e-9)
+def _crest(row, cell, near):
+    """Crest position (m) closest to ``near``: the node maximum refined by a parabola."""
+    n = row.size
+    centre = int(round(near / cell)) % n
+    window = [(centre + d) % n for d in range(-6, 7)]
+    j = window[int(np.argmax(row[window]))]
+    left, mid, right = row[(j - 1) % n], row[j], row[(j + 1) % n]
+    offset = 0.5 * (left - right) / (left - 2 * mid + right)
+    x = (j + offset) * cell
+    return x + n * cell * round((near - x) / (n * cell))
+
+
+@pytest.mark.parametrize('depth', [0.0, 10.0])
+def test_single_crest_moves_at_phase_speed(depth):
+    # one mode (wavelength L/4 = 100 m along +x): track its crest in the grids at two times
+    ocean = make(spectrum='jonswap', spreading='cos2', depth=depth, grid_size=128)
+    n = ocean.grid_size
+    h0 = np.zeros((n, n), complex)
+    h0[0, 4] = 0.5
+    single = ocean.with_amplitudes(h0)
+    k = 2 * math.pi / 100.0
+    dt = 2.0
+    x0 = _crest(single.height_grid(0.0)[0], single.cell_size, 0.0)
+    x1 = _crest(single.height_grid(dt)[0], single.cell_size, x0 + 10.0)
+    speed = (x1 - x0) / dt
+    expected = math.sqrt(9.8 / k * (math.tanh(k * depth) if depth else 1.0))
+    assert speed == pytest.approx(expected, rel=0.005)
+    if depth:
+        assert abs(speed - math.sqrt(9.8 / k)) > 0.2 * expected
 
 
 @pytest.mark.parametrize('direction', [0.0, 1.0, -2.5])
