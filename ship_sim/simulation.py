@@ -20,10 +20,10 @@ from typing import Optional
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ship_sim import integrators, kernel
+from ship_sim import guard, integrators, kernel
 from ship_sim.config import Config, PARAMETERS_BY_NAME
 from ship_sim.control import control_settings, Targets
-from ship_sim.errors import MeshError, ParameterError
+from ship_sim.errors import InstabilityError, MeshError, ParameterError
 from ship_sim.hull import Hull, load_hull
 from ship_sim.surface import OceanSurface
 
@@ -175,6 +175,7 @@ class Simulation:
         self._modes = modes
         self._key_times = ctl.trajectory_times
         self._key_pos = ctl.trajectory_positions
+        self._limits = guard.limits_for(cfg, self.hull, self.ocean.sea_level)
 
     def _grids(self, t: float) -> tuple:
         """(eta, rate, max eta, max |rate|) of the ocean at time t (flat: tiny zero grids)."""
@@ -272,9 +273,15 @@ class Simulation:
         self.state = self._evaluate_forces()
 
     def step(self, frames: int = 1) -> ShipState:
-        """Advance ``frames`` frames (each ONE compiled call) and return the new state."""
+        """Advance ``frames`` frames (each ONE compiled call) and return the new state.
+
+        Raises :class:`~ship_sim.errors.InstabilityError` (the cause, :mod:`ship_sim.guard`)
+        when a frame ends non-finite or absurd; the simulation is then back at the last good
+        frame.
+        """
         out = np.zeros(kernel.OUT_SIZE)
         for _ in range(int(frames)):
+            good = self.snapshot()
             t0 = self._frame / self.frame_rate
             t1 = (self._frame + 1) / self.frame_rate
             end = self._grids(t1)
@@ -294,6 +301,10 @@ class Simulation:
             self.state = self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
                                           out[kernel.O_TORQUE:kernel.O_TORQUE + 3],
                                           out[kernel.O_WET_AREA])
+            cause = guard.check(self.state, self._limits)
+            if cause is not None:
+                self.restore(good)
+                raise InstabilityError(cause)
         return self.state
 
     def apply_config(self, config: Config) -> None:
