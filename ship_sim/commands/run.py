@@ -22,7 +22,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ship_sim.config import Config
-from ship_sim.errors import ParameterError, ShipSimError
+from ship_sim.errors import InstabilityError, ParameterError, ShipSimError
 from ship_sim.simulation import ShipState, Simulation
 
 HELP = 'Simulate frames offline and write trajectory, parameters and further outputs.'
@@ -123,7 +123,13 @@ def run(args: argparse.Namespace, config: Config) -> int:
         with tqdm(total=args.frames, unit='frame', disable=not _progress_enabled(args),
                   file=sys.stderr, dynamic_ncols=True) as bar:
             for _ in range(args.frames):
-                state = sim.step(1)
+                try:
+                    state = sim.step(1)
+                except InstabilityError as error:  # sim is back at the last good frame
+                    raise InstabilityError(
+                        f'simulation unstable: {error}; stopped, and the files in '
+                        f"'{out_dir}' keep frames 0 to {sim.frame} (the last good one)."
+                    ) from None
                 for writer in opened:
                     writer.write(state)
                 bar.update(1)
