@@ -1,0 +1,94 @@
+"""`ship-sim thesis` end to end with a tiny frame count, and the claim verdict rules."""
+import csv
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ship_sim import thesis
+
+
+@pytest.fixture(scope='module')
+def tiny_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp('thesis')
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'thesis', '--out', str(out), '--frames', '6',
+         '--substeps', '4', '--jobs', '2'], capture_output=True, text=True, timeout=600)
+    return out, result
+
+
+def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
+    out, result = tiny_run
+    assert result.returncode == 0, result.stdout + result.stderr
+    with open(out / 'results.csv', newline='') as stream:
+        rows = list(csv.DictReader(stream))
+    names = [r['name'] for r in rows]
+    assert names == [e.name for e in thesis.EXPERIMENTS]
+    assert len([e for e in thesis.EXPERIMENTS if e.group == 'grid']) == 24
+    for row in rows:
+        assert row['error'] == ''
+        assert int(row['frames']) == 7   # frame 0 plus 6 steps
+        assert row['substeps'] == '4'
+        summary = json.loads((out / row['name'] / 'summary.json').read_text())
+        assert summary['frames'] == 7
+        assert (out / row['name'] / 'trajectory.csv').read_text().count('\n') == 8
+        assert (out / row['name'] / 'motion.png').stat().st_size > 1000
+    markdown = (out / 'results.md').read_text()
+    assert all(f'| {name} |' in markdown for name in names)
+
+
+def test_report_sets_every_claim_beside_numbers_and_a_verdict(tiny_run):
+    out, _ = tiny_run
+    report = (out / 'report.md').read_text()
+    for claim in thesis.CLAIMS:
+        line = next(line for line in report.splitlines() if claim.text in line)
+        assert line.rstrip().endswith(('| holds |', '| **does not hold** |',
+                                       '| not measured |'))
+    assert (out / 'torus_damping.png').exists() and (out / 'equilibrium.png').exists()
+
+
+def _rows(**overrides):
+    """Synthetic results rows: names -> values for the claims under test."""
+    base = {name: {'name': name} for name in (e.name for e in thesis.EXPERIMENTS)}
+    for key, value in overrides.items():
+        name, column = key.split('__')
+        base[name.replace('_', '-')][column] = value
+    return list(base.values())
+
+
+def _verdict(rows, text):
+    return next(v for c, v, _ in thesis.evaluate_claims(rows) if c.text.startswith(text))
+
+
+def test_verdicts_follow_the_numbers():
+    bouncing = _rows(torus_flat_none__quarters_heave_amplitude_early=0.2,
+                     torus_flat_none__quarters_heave_amplitude_late=0.19)
+    assert _verdict(bouncing, 'The undamped torus on flat water bounces') is True
+    decayed = _rows(torus_flat_none__quarters_heave_amplitude_early=0.2,
+                    torus_flat_none__quarters_heave_amplitude_late=0.01)
+    assert _verdict(decayed, 'The undamped torus on flat water bounces') is False
+    nose = _rows(cargo_mild_nose_heavy__pitch_mean=2.0,
+                 cargo_mild_default_painting__pitch_mean=0.1)
+    assert _verdict(nose, 'A nose-heavy painting') is True
+    level = _rows(cargo_mild_nose_heavy__pitch_mean=0.2,
+                  cargo_mild_default_painting__pitch_mean=0.1)
+    assert _verdict(level, 'A nose-heavy painting') is False
+    lag_only = _rows(pid_animation__tracking_max_lag=300.0,
+                     pid_animation__tracking_max_overshoot=0.0,
+                     pid_animation__tracking_lag_frame=500,
+                     pid_animation__tracking_overshoot_frame=0)
+    assert _verdict(lag_only, 'The PID animation lags') is True
+    assert _verdict(lag_only, '... then overshoots') is False
+    assert _verdict(_rows(), 'A nose-heavy painting') is None  # not measured
+
+
+def test_bad_arguments_are_user_errors(tmp_path):
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'thesis', '--out', str(tmp_path), '--frames',
+         '0'], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and '--frames' in result.stderr
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'thesis', '--out', str(tmp_path), '--only',
+         'no-such-run'], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and 'matches no experiment' in result.stderr
