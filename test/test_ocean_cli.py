@@ -91,6 +91,7 @@ def test_human_summary(capsys):
     (['--set', 'ocean.patch_size=100'], "'ocean.patch_size'"),
     (['--set', 'ocean.grid_size=100'], "'ocean.grid_size'"),
     (['--set', 'ocean.choppiness=5'], "'ocean.choppiness'"),
+    (['--save', '/nonexistent-dir/eta.npy'], '--save'),
 ])
 def test_bad_values_one_sentence(capsys, argv, word):
     assert cli.main(['ocean', *SETS, *argv]) == 2
