@@ -237,6 +237,7 @@ class ShipSimNode(Node):
         self._frame_cost = 0.0  # s, exponential average of one step() call
         self._publish_cost = 0.0  # s, exponential average of one frame's state publishing
         self.totals = {'frames': 0, 'step_seconds': 0.0, 'publish_seconds': 0.0}
+        self._hull_marker: Optional[Marker] = None
 
         self.add_pre_set_parameters_callback(self._pre_set_parameters)
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -591,16 +592,27 @@ class ShipSimNode(Node):
         self._wave_pub.publish(msg)
 
     def _publish_hull(self, header_stamp: Time) -> None:
-        points = telemetry.hull_triangles(self.simulation.render_vertices(),
-                                          self.simulation.hull.render_faces)
-        marker = Marker(ns=self.get_name(), id=0, type=Marker.TRIANGLE_LIST,
-                        action=Marker.ADD)
+        """The render mesh as a TRIANGLE_LIST in the body frame, placed by ``marker.pose``.
+
+        The points (model frame relative to the centre of mass) never change, so the message
+        is built once and only its stamp and pose are updated: the world vertices are
+        ``pose * points`` = :meth:`Simulation.render_vertices` (thesis 2.6).
+        """
+        marker = self._hull_marker
+        if marker is None:
+            hull = self.simulation.hull
+            body = telemetry.hull_triangles(
+                hull.render_vertices - hull.center_of_mass, hull.render_faces)
+            marker = Marker(ns=self.get_name(), id=0, type=Marker.TRIANGLE_LIST,
+                            action=Marker.ADD)
+            marker.scale.x = marker.scale.y = marker.scale.z = 1.0
+            marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.8, 0.8, 0.8, 1.0
+            marker.points = [Point(x=x, y=y, z=z) for x, y, z in body.tolist()]
+            self._hull_marker = marker
+        state = self.simulation.state
         marker.header.stamp = header_stamp
         marker.header.frame_id = self.config['frame_id']
-        marker.pose.orientation.w = 1.0
-        marker.scale.x = marker.scale.y = marker.scale.z = 1.0
-        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.75, 0.3, 0.2, 1.0
-        marker.points = [Point(x=x, y=y, z=z) for x, y, z in points.tolist()]
+        _fill_pose(marker.pose, state.position, state.orientation)
         self._hull_pub.publish(marker)
 
     def _report_status(self, wall: float) -> None:

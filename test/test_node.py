@@ -21,6 +21,7 @@ from rclpy.parameter import Parameter
 from scipy.optimize import brentq
 from sensor_msgs.msg import Image
 from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import Marker
 
 from ship_sim import telemetry
 from ship_sim.config import Config, PARAMETERS
@@ -54,6 +55,10 @@ def spin_until(executor, predicate, timeout=30.0):
             return True
         executor.spin_once(timeout_sec=0.02)
     return bool(predicate())
+
+
+def seconds(stamp):
+    return stamp.sec + 1e-9 * stamp.nanosec
 
 
 def call(executor, client, request, timeout=30.0):
@@ -249,7 +254,9 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
                                lambda m: got.setdefault('info', m), LATCHED_QOS)
     client.create_subscription(PoseStamped, 'pose', lambda m: got.setdefault('pose', m),
                                STATE_QOS)
-    assert spin_until(executor, lambda: {'grid', 'info', 'pose'} <= set(got), 60.0)
+    client.create_subscription(Marker, 'hull', lambda m: got.__setitem__('hull', m),
+                               LATCHED_QOS)
+    assert spin_until(executor, lambda: {'grid', 'info', 'pose', 'hull'} <= set(got), 60.0)
     info, grid = got['info'], got['grid']
     ocean = node.simulation.ocean
     assert (info.width, info.height) == (64, 64)
@@ -258,7 +265,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
     assert grid.encoding == '32FC1' and grid.header.frame_id == 'world'
     heights = telemetry.decode_grid_image(grid.height, grid.width, grid.step, grid.is_bigendian,
                                           grid.data)
-    t = grid.header.stamp.sec + 1e-9 * grid.header.stamp.nanosec
+    t = seconds(grid.header.stamp)
     # Independent of the image layout: the ocean's own sampler at cell (i, j) = (y, x).
     for i, j in ((0, 0), (3, 17), (40, 5), (63, 63)):
         x, y = j * info.resolution, i * info.resolution
@@ -266,6 +273,25 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
         assert heights[i, j] == pytest.approx(expected, abs=1e-5)
     assert np.std(heights) > 0.01  # a real sea, not zeros
     assert got['pose'].header.frame_id == 'world'
+
+    # The hull marker: body-frame triangles placed by its pose = the render mesh in the world.
+    spin_until(executor, lambda: got['hull'].header.stamp.sec >= 1, 60.0)
+    node.paused = True   # the last marker published is then the current state's
+    end = time.monotonic() + 0.5
+    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    marker = got['hull']
+    assert marker.type == Marker.TRIANGLE_LIST and marker.header.frame_id == 'world'
+    hull = node.simulation.hull
+    assert len(marker.points) == 3 * len(hull.render_faces)
+    body = np.array([(p.x, p.y, p.z) for p in marker.points])
+    o = marker.pose.orientation
+    placed = telemetry.world_points(body, np.zeros(3), [marker.pose.position.x,
+                                    marker.pose.position.y, marker.pose.position.z],
+                                    [o.x, o.y, o.z, o.w])
+    state = node.simulation.state
+    assert seconds(marker.header.stamp) == pytest.approx(state.time)
+    expected = node.simulation.render_vertices()[hull.render_faces].reshape(-1, 3)
+    np.testing.assert_allclose(placed, expected, atol=1e-9)
 
 
 def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
