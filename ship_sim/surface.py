@@ -8,6 +8,10 @@ cell (i, j) at ``x = j L/N``, ``y = i L/N``; world (0, 0) is node (0, 0).  Grids
 
 :func:`interpolated_height` is the solver's sampler: cubic Hermite in time between two grid
 times (heights and their time derivatives), bilinear and periodic in space.
+
+With ``ocean.choppiness`` lambda > 0 the surface is Tessendorf's horizontally displaced one;
+the grids then hold the Eulerian heights at the nodes (the displacement inverted per node,
+one batched inverse FFT of the 11 fields it needs), so every sampler stays valid.
 """
 from __future__ import annotations
 
@@ -56,6 +60,8 @@ class OceanSurface:
         (N, N) complex amplitudes h0(k) of thesis (2.16), fftfreq order [ky index, kx index].
     kx, ky, k, omega : np.ndarray
         (N, N) wave vector components, magnitude (rad/m) and omega(k) (rad/s), same order.
+    choppiness : float
+        lambda of the choppy displacement (0: plain height field).
     """
 
     def __init__(self, config: Config, oversample: int = OVERSAMPLE) -> None:
