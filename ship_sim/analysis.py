@@ -331,7 +331,9 @@ def summarize_run(run_dir: str) -> dict[str, Any]:
 class SummaryWriter:
     """Run writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) for summary.json."""
 
-    def __init__(self) -> None:
+    filename = 'summary.json'
+
+    def __init__(self, args: Any = None) -> None:
         self._rows: list[list[float]] = []
         self._sim = None
         self._dir = ''

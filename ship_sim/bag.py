@@ -27,6 +27,7 @@ topic of rate r when an instant k / r lies in (previous time, time].  The node's
 """
 from __future__ import annotations
 
+import argparse
 import math
 import os
 import shutil
@@ -257,12 +258,27 @@ class RateGate:
 
 
 class BagWriter:
-    """``ship-sim run`` writer: the live node's topics, recorded into ``DIR/bag``."""
+    """``ship-sim run`` writer: the live node's topics, recorded into ``DIR/bag``.
 
-    def __init__(self, name: str = 'bag', namespace: str = '/') -> None:
+    ``DIR/bag`` is replaced if it exists (a bag folder cannot be appended to).
+    """
+
+    filename = 'bag'
+
+    def __init__(self, args: Optional[argparse.Namespace] = None, name: str = 'bag',
+                 namespace: str = '/') -> None:
         self.name = name
         self.namespace = '/' + namespace.strip('/') if namespace.strip('/') else ''
         self.bag: Optional[BagFile] = None
+
+    @classmethod
+    def add_arguments(cls, parser: argparse.ArgumentParser) -> None:
+        parser.add_argument('--no-bag', action='store_true',
+                            help='Do not write the rosbag2 bag DIR/bag.')
+
+    @classmethod
+    def enabled(cls, args: argparse.Namespace) -> bool:
+        return not getattr(args, 'no_bag', False)
 
     def topic(self, relative: str) -> str:
         return f'{self.namespace}/{relative.lstrip("/")}'

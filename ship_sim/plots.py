@@ -8,18 +8,23 @@
 """
 from __future__ import annotations
 
+import argparse
 import os
 from typing import Any, Optional
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402, I202 - after selecting the backend
-import numpy as np  # noqa: E402, I100
+import numpy as np
 
-from ship_sim.analysis import (euler_angles, state_row, target_path,  # noqa: E402
-                               Trajectory)
+from ship_sim.analysis import euler_angles, state_row, target_path, Trajectory
 
 DPI = 110
+
+
+def _pyplot():
+    """matplotlib.pyplot on the Agg backend (imported on first use: it takes ~0.5 s)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
 
 
 def _title(fig: Any, title: str) -> None:
@@ -29,6 +34,7 @@ def _title(fig: Any, title: str) -> None:
 
 def plot_motion(trajectory: Trajectory, path: str, title: str = '') -> str:
     """Heave, roll and pitch over time."""
+    plt = _pyplot()
     angles = np.degrees(np.unwrap(euler_angles(trajectory.orientation), axis=0))
     fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
     series = ((trajectory.position[:, 2], 'heave z (m)', 'tab:blue'),
@@ -49,6 +55,7 @@ def plot_motion(trajectory: Trajectory, path: str, title: str = '') -> str:
 def plot_forces(trajectory: Trajectory, path: str, weight: Optional[float] = None,
                 title: str = '') -> str:
     """Total hydrostatic force and torque (world components) over time (thesis 2.2, 2.3)."""
+    plt = _pyplot()
     fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     t = trajectory.time
     top.plot(t, trajectory.force[:, 2] / 1e3, color='tab:blue', lw=1.1, label='Fz (up)')
@@ -79,6 +86,7 @@ def plot_track(trajectory: Trajectory, path: str, target: Optional[np.ndarray] =
     With a moving target a second panel shows the position along the target's direction of
     motion against time, ship and target, so lag and overshoot read directly.
     """
+    plt = _pyplot()
     moving = target is not None and np.ptp(target[:, :2], axis=0).max() > 0
     if moving:
         fig, (ax, along) = plt.subplots(2, 1, figsize=(8, 8),
@@ -146,10 +154,21 @@ def plot_all(trajectory: Trajectory, out_dir: str, hull: Any = None, config: Any
 class PlotWriter:
     """Run writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) for the PNGs."""
 
-    def __init__(self, title: str = '') -> None:
+    filename = 'motion.png'
+
+    def __init__(self, args: Optional[argparse.Namespace] = None, title: str = '') -> None:
         self.title = title
         self._rows: list[list[float]] = []
         self.paths: list[str] = []
+
+    @classmethod
+    def add_arguments(cls, parser: argparse.ArgumentParser) -> None:
+        parser.add_argument('--no-plots', action='store_true',
+                            help='Do not write motion.png, forces.png and track.png.')
+
+    @classmethod
+    def enabled(cls, args: argparse.Namespace) -> bool:
+        return not getattr(args, 'no_plots', False)
 
     def open(self, out_dir: str, sim: Any) -> None:
         self._dir, self._sim, self._rows = out_dir, sim, []

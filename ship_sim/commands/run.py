@@ -21,8 +21,11 @@ from typing import Any, Optional
 import numpy as np
 from tqdm import tqdm
 
+from ship_sim.analysis import SummaryWriter
+from ship_sim.bag import BagWriter
 from ship_sim.config import Config
 from ship_sim.errors import InstabilityError, ParameterError, ShipSimError
+from ship_sim.plots import PlotWriter
 from ship_sim.simulation import ShipState, Simulation
 
 HELP = 'Simulate frames offline and write trajectory, parameters and further outputs.'
@@ -79,6 +82,9 @@ class ParamsYamlWriter:
 
 #: Writer classes, in order.  Append yours (offline outputs) here.
 WRITERS: list[Any] = [TrajectoryCsvWriter, ParamsYamlWriter]
+# Offline outputs (owner: offline engineer): rosbag2 bag DIR/bag (--no-bag), summary.json,
+# motion/forces/track PNGs (--no-plots).
+WRITERS += [BagWriter, SummaryWriter, PlotWriter]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
