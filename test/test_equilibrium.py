@@ -286,3 +286,20 @@ def test_start_at_equilibrium_stays_at_rest(mesh, force_method):
     # Measured 1e-14 m after 3 s: the compiled force balances at the pose found here.
     assert np.linalg.norm(state.position - start) < 1e-9
     assert np.linalg.norm(state.angular_velocity) < 1e-9
+
+
+@pytest.mark.parametrize('mesh, tolerance', [('builtin:torus', 1e-3), ('builtin:cargo', 3e-3)])
+def test_small_free_heave_has_the_report_heave_period(mesh, tolerance):
+    """Not wall-sided hulls, 2 mm bob (clipped): T3 = 2 pi sqrt(M / (rho g A_wp)).
+
+    Measured: torus +2.5e-4 (20 Hz frames on a 0.34 s half period), cargo -1.0e-3 (its
+    centre of flotation is not under G: heave and pitch couple, which T3 ignores).
+    """
+    cfg = calm(**{'ship.mesh': mesh, 'hydrostatics.method': 'clipped'})
+    direct = find_equilibrium(cfg)
+    start = cfg.replace({'ship.initial_position': list(direct.position - [0.0, 0.0, 0.002]),
+                         'ship.initial_orientation': [direct.roll, direct.pitch, direct.yaw]})
+    rep = find_equilibrium(start, method='half_period')
+    first, last = rep.details['turning_times']
+    assert 2.0 * (last - first) == pytest.approx(direct.heave_period, rel=tolerance)
+    assert abs(rep.position[2] - direct.position[2]) < 2e-5
