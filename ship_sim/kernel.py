@@ -98,7 +98,9 @@ P_HEADING_KD = 39    # N m s/rad
 P_HEADING_TARGET = 40  # rad
 P_ANGULAR_DAMPING = 41  # fraction per solver step
 P_LINEAR_DAMPING = 42   # 1/s
-PARAM_SIZE = 43
+P_BOX_CENTER = 43    # (3,) centre of the hull's bounding box, principal frame, m
+P_BOX_HALF = 46      # (3,) its half extents, m
+PARAM_SIZE = 49
 
 # --- integer mode vector --------------------------------------------------------------------
 M_SUBSTEPS = 0
@@ -302,6 +304,114 @@ def sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11, x, y):
     return (1.0 - ay) * ((1.0 - ax) * c00 + ax * c01) + ay * ((1.0 - ax) * c10 + ax * c11)
 
 
+# --- the ocean window: the grid nodes under the hull, time-interpolated once per evaluation --
+
+W_J0 = 0             # first window column (unwrapped grid index)
+W_I0 = 1             # first window row
+W_NX = 2             # window columns
+W_NY = 3             # window rows
+W_USE = 4            # 1: win holds the time-interpolated heights of the current evaluation
+W_ZMAX_FRAME = 5     # bound on the surface (incl. sea level) inside the window for the frame
+W_ZMAX = 6           # bound for the current evaluation inside the window
+WIN_INFO_SIZE = 7
+#: Use the window when its nodes are fewer than this many times the samples per evaluation.
+WINDOW_NODES_PER_SAMPLE = 2.0
+
+
+@njit(cache=True)
+def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot, winfo):
+    """Choose the frame's window around the hull; return its node count (0 when flat).
+
+    The hull's principal-frame bounding box, rotated, plus a margin for the frame's motion;
+    samples that still fall outside use the periodic grid directly (so the window only has to
+    be right most of the time, never for correctness).  Also bounds the surface height inside
+    the window over the frame: max(eta0, eta1) + 4/27 dt (|rate0| + |rate1|) (the Hermite
+    basis h10, h11 is bounded by 4/27 on [0, 1]).
+    """
+    winfo[W_USE] = 0.0
+    if modes[M_FLAT] != 0:
+        winfo[W_NX] = 0.0
+        winfo[W_NY] = 0.0
+        winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL]
+        winfo[W_ZMAX] = params[P_SEA_LEVEL]
+        return 0
+    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    cell = params[P_CELL]
+    span = params[P_GRID_T1] - params[P_GRID_T0]
+    speed = math.sqrt(state[S_VEL] ** 2 + state[S_VEL + 1] ** 2 + state[S_VEL + 2] ** 2)
+    margin = 2.0 * cell + 1.5 * speed * abs(span)
+    lo = np.empty(2)
+    hi = np.empty(2)
+    for k in range(2):
+        centre = state[S_POS + k]
+        half = 0.0
+        for m in range(3):
+            centre += rot[k, m] * params[P_BOX_CENTER + m]
+            half += abs(rot[k, m]) * params[P_BOX_HALF + m]
+        lo[k] = math.floor((centre - half - margin) / cell)
+        hi[k] = math.floor((centre + half + margin) / cell) + 1.0
+    n = eta0.shape[0]
+    nx = min(hi[0] - lo[0] + 1.0, 4.0 * n)
+    ny = min(hi[1] - lo[1] + 1.0, 4.0 * n)
+    winfo[W_J0] = lo[0]
+    winfo[W_I0] = lo[1]
+    winfo[W_NX] = nx
+    winfo[W_NY] = ny
+    mask = n - 1
+    j0 = np.int64(lo[0])
+    i0 = np.int64(lo[1])
+    top = -np.inf
+    hb = 4.0 / 27.0 * abs(span)
+    for i in range(np.int64(ny)):
+        gi = (i0 + i) & mask
+        for j in range(np.int64(nx)):
+            gj = (j0 + j) & mask
+            value = max(eta0[gi, gj], eta1[gi, gj]) + hb * (abs(rate0[gi, gj])
+                                                            + abs(rate1[gi, gj]))
+            top = max(top, value)
+    winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL] + top + 1e-9 * (1.0 + abs(top))
+    winfo[W_ZMAX] = winfo[W_ZMAX_FRAME]
+    nodes = nx * ny
+    return np.int64(nodes) if nodes <= WINDOW_NODES_PER_SAMPLE * n_samples else -1
+
+
+@njit(cache=True)
+def fill_window(win, winfo, params, eta0, rate0, eta1, rate1, t):
+    """Time-interpolate the window's nodes at t (Hermite) and bound the surface inside it."""
+    b00, b10, b01, b11 = hermite_basis(params, t)
+    mask = eta0.shape[0] - 1
+    j0 = np.int64(winfo[W_J0])
+    i0 = np.int64(winfo[W_I0])
+    top = -np.inf
+    for i in range(np.int64(winfo[W_NY])):
+        gi = (i0 + i) & mask
+        for j in range(np.int64(winfo[W_NX])):
+            gj = (j0 + j) & mask
+            value = (b00 * eta0[gi, gj] + b10 * rate0[gi, gj] + b01 * eta1[gi, gj]
+                     + b11 * rate1[gi, gj])
+            win[i, j] = value
+            top = max(top, value)
+    winfo[W_USE] = 1.0
+    winfo[W_ZMAX] = params[P_SEA_LEVEL] + top + 1e-9 * (1.0 + abs(top))
+
+
+@njit(cache=True, inline='always')
+def _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1, inv_cell,
+             b00, b10, b01, b11, x, y):
+    """Height (excluding sea level) at (x, y): from the window when inside, else the grid."""
+    u = x * inv_cell - j0
+    v = y * inv_cell - i0
+    if use & (u >= 0.0) & (v >= 0.0) & (u < nxm1) & (v < nym1):
+        j = np.uint64(u)
+        i = np.uint64(v)
+        ax = u - np.float64(j)
+        ay = v - np.float64(i)
+        one = np.uint64(1)
+        return ((1.0 - ay) * ((1.0 - ax) * win[i, j] + ax * win[i, j + one])
+                + ay * ((1.0 - ax) * win[i + one, j] + ax * win[i + one, j + one]))
+    return sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11, x, y)
+
+
 @njit(cache=True)
 def _piece(acc, area, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z, d0, d1, d2, nx, ny, nz):
     """Add one wet piece: int d n dA and (int u d dA) x n, body frame (rho g applied later)."""
@@ -323,17 +433,24 @@ def _piece(acc, area, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z, d0, d1, d2, n
 
 @njit(cache=True)
 def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
-                     eta0, rate0, eta1, rate1, acc):
+                     eta0, rate0, eta1, rate1, win, winfo, acc):
     """Pressure load at pose (rot, p) and time t, in the principal body frame.
 
     Writes acc[0:3] = F_body (N), acc[3:6] = torque about the COM, body frame (N m),
-    acc[6] = wetted area (m^2).
+    acc[6] = wetted area (m^2).  ``win``/``winfo``: the ocean window (:func:`setup_window`,
+    :func:`fill_window`); triangles above the surface bound are skipped unsampled.
     """
     for i in range(7):
         acc[i] = 0.0
     sea = params[P_SEA_LEVEL]
-    zmax = params[P_ZMAX]
+    zmax_out = params[P_ZMAX]
+    zmax_in = winfo[W_ZMAX]
     flat = modes[M_FLAT] != 0
+    use = winfo[W_USE] != 0.0
+    j0 = winfo[W_J0]
+    i0 = winfo[W_I0]
+    nxm1 = winfo[W_NX] - 1.0
+    nym1 = winfo[W_NY] - 1.0
     b00, b10, b01, b11 = hermite_basis(params, t)
     inv_cell = 1.0 / params[P_CELL]
     r00 = rot[0, 0]
@@ -359,13 +476,17 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
             ry = tri[a, 1]
             rz = tri[a, 2]
             z = pz + r20 * rx + r21 * ry + r22 * rz
-            if z >= zmax:
-                continue            # certainly dry: above every wave of the frame
             x = px + r00 * rx + r01 * ry + r02 * rz
             y = py + r10 * rx + r11 * ry + r12 * rz
+            u = x * inv_cell - j0
+            v = y * inv_cell - i0
+            inside = (u >= 0.0) & (v >= 0.0) & (u < nxm1) & (v < nym1)
+            if z >= (zmax_in if inside else zmax_out):
+                continue            # certainly dry: above every wave it can meet
             d = sea - z
             if not flat:
-                d += sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11, x, y)
+                d += _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1,
+                              inv_cell, b00, b10, b01, b11, x, y)
             # thesis (2.19): F_a = -rho g d A n on a wet centroid (d > 0), torque r x F_a
             # (body-frame sums).  Branch-free: a mispredicted branch on d would wait for the
             # ocean sample; max(d, 0) lets the samples of several triangles overlap.
@@ -386,8 +507,16 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
         acc[6] = wet
     else:
         for a in range(n_tri):
-            cz = pz + r20 * tri[a, 0] + r21 * tri[a, 1] + r22 * tri[a, 2]
-            if cz - tri[a, T_RADIUS] >= zmax:
+            rx = tri[a, 0]
+            ry = tri[a, 1]
+            rz = tri[a, 2]
+            radius = tri[a, T_RADIUS]
+            u = (px + r00 * rx + r01 * ry + r02 * rz) * inv_cell - j0
+            v = (py + r10 * rx + r11 * ry + r12 * rz) * inv_cell - i0
+            reach = radius * inv_cell
+            inside = (u >= reach and v >= reach and u < nxm1 - reach and v < nym1 - reach)
+            if pz + r20 * rx + r21 * ry + r22 * rz - radius >= (zmax_in if inside
+                                                                else zmax_out):
                 continue
             u0x = verts[a, 0]
             u0y = verts[a, 1]
@@ -398,24 +527,22 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
             u2x = verts[a, 6]
             u2y = verts[a, 7]
             u2z = verts[a, 8]
-            z0 = pz + r20 * u0x + r21 * u0y + r22 * u0z
-            z1 = pz + r20 * u1x + r21 * u1y + r22 * u1z
-            z2 = pz + r20 * u2x + r21 * u2y + r22 * u2z
-            d0 = sea - z0
+            d0 = sea - (pz + r20 * u0x + r21 * u0y + r22 * u0z)
+            d1 = sea - (pz + r20 * u1x + r21 * u1y + r22 * u1z)
+            d2 = sea - (pz + r20 * u2x + r21 * u2y + r22 * u2z)
             if not flat:
-                d0 += sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11,
-                                    px + r00 * u0x + r01 * u0y + r02 * u0z,
-                                    py + r10 * u0x + r11 * u0y + r12 * u0z)
-            d1 = sea - z1
-            if not flat:
-                d1 += sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11,
-                                    px + r00 * u1x + r01 * u1y + r02 * u1z,
-                                    py + r10 * u1x + r11 * u1y + r12 * u1z)
-            d2 = sea - z2
-            if not flat:
-                d2 += sample_height(eta0, rate0, eta1, rate1, inv_cell, b00, b10, b01, b11,
-                                    px + r00 * u2x + r01 * u2y + r02 * u2z,
-                                    py + r10 * u2x + r11 * u2y + r12 * u2z)
+                d0 += _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1,
+                               inv_cell, b00, b10, b01, b11,
+                               px + r00 * u0x + r01 * u0y + r02 * u0z,
+                               py + r10 * u0x + r11 * u0y + r12 * u0z)
+                d1 += _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1,
+                               inv_cell, b00, b10, b01, b11,
+                               px + r00 * u1x + r01 * u1y + r02 * u1z,
+                               py + r10 * u1x + r11 * u1y + r12 * u1z)
+                d2 += _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1,
+                               inv_cell, b00, b10, b01, b11,
+                               px + r00 * u2x + r01 * u2y + r02 * u2z,
+                               py + r10 * u2x + r11 * u2y + r12 * u2z)
             w0 = d0 > 0.0
             w1 = d1 > 0.0
             w2 = d2 > 0.0
@@ -468,12 +595,34 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
 
 
 @njit(cache=True)
-def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, rot, acc,
-                      out):
-    """Pressure force and torque about the COM (world) at the state's pose and time."""
+def _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
+              acc):
+    """Pressure load (body frame, into acc) at the state's pose and time; fills rot."""
     quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    if win.shape[0] > 0:
+        fill_window(win, winfo, params, eta0, rate0, eta1, rate1, state[S_TIME])
     hydrostatic_body(tri, verts, rot, state[S_POS], state[S_POS + 1], state[S_POS + 2],
-                     state[S_TIME], params, modes, eta0, rate0, eta1, rate1, acc)
+                     state[S_TIME], params, modes, eta0, rate0, eta1, rate1, win, winfo, acc)
+
+
+@njit(cache=True)
+def make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo):
+    """Set up the frame's ocean window; the (rows, columns) array to fill (maybe 0 x 0)."""
+    samples = tri.shape[0] * (1 if modes[M_HYDRO] == HYDRO_CENTROID else 3)
+    nodes = setup_window(state, params, modes, samples, eta0, rate0, eta1, rate1, rot, winfo)
+    if nodes > 0:
+        return np.empty((np.int64(winfo[W_NY]), np.int64(winfo[W_NX])))
+    return np.empty((0, 0))
+
+
+@njit(cache=True)
+def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, out):
+    """Pressure force and torque about the COM (world) at the state's pose and time."""
+    rot = np.empty((3, 3))
+    acc = np.empty(7)
+    winfo = np.zeros(WIN_INFO_SIZE)
+    win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
+    _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
     for i in range(3):
         out[O_FORCE + i] = rot[i, 0] * acc[0] + rot[i, 1] * acc[1] + rot[i, 2] * acc[2]
         out[O_TORQUE + i] = rot[i, 0] * acc[3] + rot[i, 1] * acc[4] + rot[i, 2] * acc[5]
@@ -567,15 +716,13 @@ def _velocity_flow(state, dt, fraction, params, modes, key_times, key_pos, rot, 
 
 @njit(cache=True)
 def _kick(state, dt, tri, verts, params, modes, key_times, key_pos, eta0, rate0, eta1, rate1,
-          rot, acc, tp, tv):
+          win, winfo, rot, acc, tp, tv):
     """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11)."""
-    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
     px = state[S_POS]
     py = state[S_POS + 1]
     pz = state[S_POS + 2]
     t = state[S_TIME]
-    hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes, eta0, rate0, eta1, rate1,
-                     acc)
     mass = params[P_MASS]
     g = params[P_GRAVITY]
     fx = rot[0, 0] * acc[0] + rot[0, 1] * acc[1] + rot[0, 2] * acc[2]
@@ -650,6 +797,8 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     acc = np.empty(7)
     tp = np.empty(3)
     tv = np.empty(3)
+    winfo = np.zeros(WIN_INFO_SIZE)
+    win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
     evaluations = 0
@@ -665,12 +814,16 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                 _velocity_flow(state, half * h, half, params, modes, key_times, key_pos, rot,
                                tp, tv)
                 _kick(state, kc * h, tri, verts, params, modes, key_times, key_pos,
-                      eta0, rate0, eta1, rate1, rot, acc, tp, tv)
+                      eta0, rate0, eta1, rate1, win, winfo, rot, acc, tp, tv)
                 _velocity_flow(state, half * h, half, params, modes, key_times, key_pos, rot,
                                tp, tv)
                 evaluations += 1
     sync_angular(state, params, modes, rot)
-    hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, rot, acc, out)
+    _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
+    for i in range(3):
+        out[O_FORCE + i] = rot[i, 0] * acc[0] + rot[i, 1] * acc[1] + rot[i, 2] * acc[2]
+        out[O_TORQUE + i] = rot[i, 0] * acc[3] + rot[i, 1] * acc[4] + rot[i, 2] * acc[5]
+    out[O_WET_AREA] = acc[6]
     out[O_EVALUATIONS] = float((evaluations + 1) * tri.shape[0])
 
 

@@ -122,6 +122,9 @@ class Simulation:
         self._moments = moments
         self._first_moment = (np.asarray(hull.masses, float)[:, None] * r).sum(axis=0)
         self._bow = axes[0, :].copy()                      # model x axis, principal coords
+        flat = corners.reshape(-1, 3)
+        self._box = (0.5 * (flat.max(axis=0) + flat.min(axis=0)),
+                     0.5 * (flat.max(axis=0) - flat.min(axis=0)))
 
     def _configure(self) -> None:
         """Pack the live parameters (solver, forces, controller) for the kernel."""
@@ -160,6 +163,8 @@ class Simulation:
         p[kernel.P_HEADING_TARGET] = ctl.heading_target
         p[kernel.P_ANGULAR_DAMPING] = ctl.angular_damping
         p[kernel.P_LINEAR_DAMPING] = ctl.linear_damping
+        p[kernel.P_BOX_CENTER:kernel.P_BOX_CENTER + 3] = self._box[0]
+        p[kernel.P_BOX_HALF:kernel.P_BOX_HALF + 3] = self._box[1]
         if hasattr(self, '_params'):
             p[kernel.P_GRID_T0] = self._params[kernel.P_GRID_T0]
             p[kernel.P_GRID_T1] = self._params[kernel.P_GRID_T1]
@@ -233,13 +238,12 @@ class Simulation:
         p = self._params.copy()
         p[kernel.P_GRID_T0] = self._grid_time
         p[kernel.P_GRID_T1] = self._grid_time + 1.0
-        p[kernel.P_ZMAX] = self._zmax_for(self._grid, self._grid, 1.0)
+        p[kernel.P_ZMAX] = self._zmax_for(self._grid, self._grid, 0.0)
         eta, rate = self._grid[0], self._grid[1]
         out = np.zeros(kernel.OUT_SIZE)
-        rot = np.empty((3, 3))
-        acc = np.empty(7)
+        self._state[kernel.S_TIME] = self._grid_time
         kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
-                                 eta, rate, eta, rate, rot, acc, out)
+                                 eta, rate, eta, rate, out)
         return self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
                                 out[kernel.O_TORQUE:kernel.O_TORQUE + 3], out[kernel.O_WET_AREA])
 
