@@ -10,7 +10,8 @@ import os
 import pathlib
 import time
 
-from geometry_msgs.msg import PoseStamped, Twist
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import MapMetaData
 import numpy as np
 import pytest
@@ -348,17 +349,94 @@ def test_velocity_target_and_timeout(rig):
     # No refresh: after pid.target_timeout the parameter target (0 m/s) is back.
     assert spin_until(executor, lambda: abs(node.simulation.state.velocity[1]) < 0.1, 60.0)
 
+    # The stamped variant: a wrong frame is refused, the right one steers.
+    stamped_pub = client.create_publisher(TwistStamped, 'target_velocity_stamped', TARGET_QOS)
+    assert spin_until(executor, lambda: stamped_pub.get_subscription_count() > 0, 30.0)
+    stamped = TwistStamped()
+    stamped.header.frame_id = 'base_link'
+    stamped.twist.linear.x = -1.0
+    assert spin_until(executor, lambda: (stamped_pub.publish(stamped),
+                                         node.rejected_targets > 0)[1], 30.0)
+    stamped.header.frame_id = 'world'
+
+    def moving_west():
+        stamped_pub.publish(stamped)
+        return node.simulation.state.velocity[0] < -0.9
+    assert spin_until(executor, moving_west, 60.0)
+
+
+def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
+    factory, executor, client = rig
+    statuses = []
+    client.create_subscription(DiagnosticArray, '/diagnostics',
+                               lambda m: statuses.extend(m.status), STATE_QOS)
+    node = factory({'real_time_factor': 2.0, 'status_period': 0.5})
+    spin_until(executor, lambda: node.simulation.state.frame > 0, 30.0)
+    sim0, wall0 = node.simulation.state.time, time.monotonic()
+    frames = []
+    end = wall0 + 3.0
+    while time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.02)
+        frames.append(node.simulation.state.frame)
+        # never ahead of wall time x rtf (one frame of slack for the tick in progress)
+        assert node.simulation.state.time - sim0 <= 2.0 * (time.monotonic() - wall0) + 0.05
+    achieved = (node.simulation.state.time - sim0) / (time.monotonic() - wall0)
+    assert 1.5 < achieved <= 2.05
+    assert spin_until(executor, lambda: any(
+        kv.key == 'real_time_factor' for st in statuses for kv in st.values), 10.0)
+    assert statuses[-1].name == '/ship_sim: simulation'
+
+    # An impossible factor: frames cannot keep pace, time falls behind without jumps.
+    assert node.set_parameters([Parameter('real_time_factor', value=1000.0)])[0].successful
+    frames = []
+    end = time.monotonic() + 3.0
+    while time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.02)
+        frames.append(node.simulation.state.frame)
+    assert node.lag_events >= 1
+    assert len(statuses) and any(st.level == DiagnosticStatus.WARN for st in statuses)
+    steps = np.diff(frames)
+    assert steps.min() >= 0 and node.simulation.state.time < 1000.0 * 3.0
+
+
+def test_instability_is_never_published(rig):
+    factory, executor, client = rig
+    poses = []
+    client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
+    # A PID far too stiff for one sub-step per frame: leapfrog blows up within a few frames.
+    node = factory({'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': 1.0e6,
+                    'pid.target_position': [5.0, 0.0, 0.0], 'solver.substeps': 1,
+                    'solver.method': 'leapfrog', 'on_instability': 'pause'})
+    assert spin_until(executor, lambda: node.paused, 60.0)
+    end = time.monotonic() + 0.5
+    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    good = node.simulation.state
+    assert telemetry.state_problem(good.position, good.orientation, good.velocity,
+                                   good.angular_velocity, good.force, good.torque) is None
+    assert poses
+    for pose in poses:
+        p = pose.pose.position
+        assert all(math.isfinite(v) and abs(v) < 1e7 for v in (p.x, p.y, p.z))
+    # 'reset': back to frame 0 and running.
+    assert node.set_parameters([Parameter('on_instability', value='reset')])[0].successful
+    assert node.set_parameters([Parameter('pid.kp', value=[4.0, 4.0, 0.0])])[0].successful
+    node.paused = False
+    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 30.0)
+
 
 # ------------------------------------------------------------------------------ services
 def test_pause_step_reset_services(rig):
     factory, executor, client = rig
-    node = factory({'real_time_factor': 2.0, 'ship.initial_position': [1.0, 2.0, 0.0]})
+    # As fast as possible: the services must still be served between stepping slices.
+    node = factory({'real_time_factor': 0.0, 'ship.initial_position': [1.0, 2.0, 0.0]})
     paused = client.create_client(SetBool, '/ship_sim/set_paused')
     step = client.create_client(Trigger, '/ship_sim/step')
     reset = client.create_client(Trigger, '/ship_sim/reset')
     assert spin_until(executor, lambda: node.simulation.state.frame >= 10, 60.0)
 
+    started = time.monotonic()
     refused = call(executor, step, Trigger.Request())
+    assert time.monotonic() - started < 10.0
     assert not refused.success and 'paused' in refused.message
 
     assert call(executor, paused, SetBool.Request(data=True)).success
