@@ -21,6 +21,7 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, Twist, TwistStamped, WrenchStamped
 from nav_msgs.msg import MapMetaData, Odometry
+import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterValue, SetParametersResult)
 import rclpy
@@ -730,9 +731,15 @@ def _report_value(report: Any, key: str) -> Optional[Any]:
 
 
 def _unusable(state) -> Optional[str]:
-    """A sentence when a state must not be published (non-finite or absurd), else None."""
-    return telemetry.state_problem(state.position, state.orientation, state.velocity,
-                                   state.angular_velocity, state.force, state.torque)
+    """A sentence when a state must not be published, else None.
+
+    ``Simulation.step`` already refuses absurd states (``ship_sim.guard``, Froude-scaled
+    limits) with InstabilityError; this is the node's last check before publishing.
+    """
+    for name in ('position', 'orientation', 'velocity', 'angular_velocity', 'force', 'torque'):
+        if not np.all(np.isfinite(getattr(state, name))):
+            return f"the {name.replace('_', ' ')} became non-finite"
+    return None
 
 
 def _fill_vector(target: Any, values: Sequence[float]) -> None:

@@ -216,28 +216,3 @@ def check_velocity_target(linear: Sequence[float], angular: Sequence[float], fra
         raise TargetRejected(
             f'target_velocity speed must be at most {max_speed:g} m/s, got {speed:g} m/s.')
     return velocity
-
-
-# A state beyond these is a blow-up, not a ship (never published; see node on_instability).
-MAX_STATE_SPEED = 1.0e3      # m/s
-MAX_STATE_SPIN = 1.0e3       # rad/s
-MAX_STATE_DISTANCE = 1.0e7   # m from the world origin
-
-
-def state_problem(position: Sequence[float], orientation: Sequence[float],
-                  velocity: Sequence[float], angular_velocity: Sequence[float],
-                  force: Sequence[float], torque: Sequence[float]) -> Optional[str]:
-    """One sentence when a state is non-finite or physically absurd, else ``None``."""
-    vectors = {'position': position, 'orientation': orientation, 'velocity': velocity,
-               'angular velocity': angular_velocity, 'force': force, 'torque': torque}
-    for name, values in vectors.items():
-        if not all(math.isfinite(float(v)) for v in values):
-            return f'the {name} became non-finite'
-    for name, values, limit, unit in (('speed', velocity, MAX_STATE_SPEED, 'm/s'),
-                                      ('spin', angular_velocity, MAX_STATE_SPIN, 'rad/s'),
-                                      ('distance from the origin', position,
-                                       MAX_STATE_DISTANCE, 'm')):
-        size = math.hypot(*(float(v) for v in values))
-        if size > limit:
-            return f'the {name} reached {size:.3g} {unit} (more than {limit:g} {unit})'
-    return None
