@@ -94,12 +94,19 @@ def limits_for(config: Any, hull: Any, sea_level: Optional[float] = None) -> Lim
 
 
 def _norm(values: Any) -> float:
-    x, y, z = values[0], values[1], values[2]
-    return math.sqrt(float(x * x + y * y + z * z))
+    return math.hypot(float(values[0]), float(values[1]), float(values[2]))
 
 
 _FINITE_FIELDS = ('position', 'orientation', 'velocity', 'angular_velocity', 'force',
                   'torque', 'angular_momentum')
+
+
+def _when(state: Any) -> str:
+    return f'at t = {state.time:.3f} s (frame {state.frame})'
+
+
+def _scale(bounds: Limits) -> str:
+    return f'a hull of size {bounds.size:.3g} m under g = {bounds.gravity:.3g} m/s^2'
 
 
 def check(state: Any, bounds: Limits) -> Optional[str]:
@@ -107,40 +114,40 @@ def check(state: Any, bounds: Limits) -> Optional[str]:
 
     ``state`` is a :class:`~ship_sim.simulation.ShipState` (any object with its fields).
     """
-    for name in _FINITE_FIELDS:
-        values = getattr(state, name, None)
-        if values is None:
-            continue
-        if not math.isfinite(float(np.sum(values))) and not np.all(np.isfinite(values)):
-            return (f'the {name.replace("_", " ")} became non-finite at t = {state.time:.3f} s '
-                    f'(frame {state.frame})')
-    when = f'at t = {state.time:.3f} s (frame {state.frame})'
-    scale = f'a hull of size {bounds.size:.3g} m under g = {bounds.gravity:.3g} m/s^2'
+    fields = [name for name in _FINITE_FIELDS if getattr(state, name, None) is not None]
+    if not np.isfinite(np.concatenate([np.ravel(getattr(state, name)) for name in fields])
+                       ).all():
+        for name in fields:
+            if not np.isfinite(getattr(state, name)).all():
+                return f'the {name.replace("_", " ")} became non-finite {_when(state)}'
     speed = _norm(state.velocity)
     if speed > bounds.speed:
-        return (f'the speed reached {speed:.3g} m/s {when}, more than {scale} can reach '
+        return (f'the speed reached {speed:.3g} m/s {_when(state)}, more than '
+                f'{_scale(bounds)} can reach '
                 f'(limit {bounds.speed:.3g} m/s = {SPEED_FACTOR:g} sqrt(g L))')
     spin = _norm(state.angular_velocity)
     if spin > bounds.spin:
-        return (f'the spin reached {spin:.3g} rad/s {when}, more than {scale} can reach '
+        return (f'the spin reached {spin:.3g} rad/s {_when(state)}, more than '
+                f'{_scale(bounds)} can reach '
                 f'(limit {bounds.spin:.3g} rad/s = {SPIN_FACTOR:g} sqrt(g / L))')
     z = float(state.position[2])
     if z - bounds.sea_level > bounds.height:
         return (f'the centre of mass rose to {z - bounds.sea_level:.3g} m above the sea level '
-                f'{when}, higher than {scale} can be thrown (limit {bounds.height:.3g} m)')
+                f'{_when(state)}, higher than {_scale(bounds)} can be thrown '
+                f'(limit {bounds.height:.3g} m)')
     if bounds.sea_level - z > bounds.depth:
         return (f'the centre of mass sank to {bounds.sea_level - z:.3g} m below the sea level '
-                f'{when} (limit {bounds.depth:.3g} m = {DEPTH_FACTOR:g} L)')
+                f'{_when(state)} (limit {bounds.depth:.3g} m = {DEPTH_FACTOR:g} L)')
     start = bounds.start
-    moved = math.sqrt(sum((float(state.position[i]) - start[i]) ** 2 for i in range(3)))
+    moved = math.hypot(*(float(state.position[i]) - start[i] for i in range(3)))
     reach = bounds.reach + bounds.speed * max(float(state.time), 0.0)
     if moved > reach:
-        return (f'the centre of mass is {moved:.3g} m from its start {when}, farther than '
-                f'{scale} can travel in that time (limit {reach:.3g} m)')
+        return (f'the centre of mass is {moved:.3g} m from its start {_when(state)}, farther than '
+                f'{_scale(bounds)} can travel in that time (limit {reach:.3g} m)')
     q = state.orientation
-    norm = math.sqrt(float(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]))
+    norm = math.hypot(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
     if abs(norm - 1.0) > QUATERNION_TOLERANCE:
-        return (f'the orientation quaternion has norm {norm:.9g} {when} '
+        return (f'the orientation quaternion has norm {norm:.9g} {_when(state)} '
                 '(a unit quaternion expected)')
     return None
 
