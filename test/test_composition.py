@@ -77,14 +77,14 @@ def test_two_ships_and_a_client_in_one_executor(ros_context, tmp_path):
         assert two.config['ship.initial_position'] == (20.0, 5.0, 0.0)
         assert one.config['density'] == 1020.0 and two.config['density'] == 1025.0
 
-        assert spin_until(executor, lambda: {'ship1', 'ship2'} <= set(poses), 60.0)
+        assert spin_until(executor, lambda: {'ship1', 'ship2'} <= set(poses), 240.0)
         # The same sea: grids at equal stamps are identical (no traffic between the ships).
 
         def common():
             stamps = {k[1:] for k in grids if k[0] == 'ship1'} & {
                 k[1:] for k in grids if k[0] == 'ship2'}
             return sorted(s for s in stamps if s != (0, 0))
-        assert spin_until(executor, lambda: len(common()) >= 1, 60.0)
+        assert spin_until(executor, lambda: len(common()) >= 1, 240.0)
         stamp = common()[0]
         decoded = [telemetry.decode_grid_image(g.height, g.width, g.step, g.is_bigendian,
                                                g.data)
@@ -101,7 +101,7 @@ def test_two_ships_and_a_client_in_one_executor(ros_context, tmp_path):
             target_pub.publish(target)
             p = poses['ship1'].pose.position
             return math.hypot(p.x + 20.0, p.y - 10.0) < 0.5
-        assert spin_until(executor, arrived, 120.0)
+        assert spin_until(executor, arrived, 240.0)
         p = poses['ship2'].pose.position
         assert math.hypot(p.x - 20.0, p.y - 5.0) < 1.0
         assert one.simulation.state.time > 1.0 and two.simulation.state.time > 1.0

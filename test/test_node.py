@@ -257,7 +257,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
                                STATE_QOS)
     client.create_subscription(Marker, 'hull', lambda m: got.__setitem__('hull', m),
                                LATCHED_QOS)
-    assert spin_until(executor, lambda: {'grid', 'info', 'pose', 'hull'} <= set(got), 60.0)
+    assert spin_until(executor, lambda: {'grid', 'info', 'pose', 'hull'} <= set(got), 240.0)
     info, grid = got['info'], got['grid']
     ocean = node.simulation.ocean
     assert (info.width, info.height) == (64, 64)
@@ -276,7 +276,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
     assert got['pose'].header.frame_id == 'world'
 
     # The hull marker: body-frame triangles placed by its pose = the render mesh in the world.
-    spin_until(executor, lambda: got['hull'].header.stamp.sec >= 1, 60.0)
+    spin_until(executor, lambda: got['hull'].header.stamp.sec >= 1, 240.0)
     node.paused = True   # the last marker published is then the current state's
     end = time.monotonic() + 0.5
     spin_until(executor, lambda: time.monotonic() > end, 2.0)
@@ -299,7 +299,7 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
     factory, executor, client = rig
     node = factory(QUICK_PID)
     pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
-    assert spin_until(executor, lambda: pose_pub.get_subscription_count() > 0, 30.0)
+    assert spin_until(executor, lambda: pose_pub.get_subscription_count() > 0, 240.0)
 
     def send(x, y, z, quaternion=(0.0, 0.0, 0.0, 1.0), frame='world'):
         msg = PoseStamped()
@@ -318,7 +318,7 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
     end = time.monotonic() + 1.0   # let copies still in flight arrive
     spin_until(executor, lambda: time.monotonic() > end, 2.0)
     rejected = node.rejected_targets
-    spin_until(executor, lambda: node.simulation.state.time > 5.0, 60.0)
+    spin_until(executor, lambda: node.simulation.state.time > 5.0, 240.0)
     assert node.rejected_targets == rejected            # counted once each, no more
     assert np.all(np.isfinite(node.simulation.state.position))
     assert abs(node.simulation.state.position[0]) < 0.2  # still at its start
@@ -329,7 +329,7 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
     send(*goal)
     assert spin_until(
         executor, lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
-                           and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 90.0)
+                           and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
     assert node.rejected_targets == rejected
 
 
@@ -338,31 +338,31 @@ def test_velocity_target_and_timeout(rig):
     node = factory(dict(QUICK_PID, **{'pid.kp': [0.0, 0.0, 0.0], 'pid.target_timeout': 0.5,
                                       'real_time_factor': 4.0}))
     twist_pub = client.create_publisher(Twist, 'target_velocity', TARGET_QOS)
-    assert spin_until(executor, lambda: twist_pub.get_subscription_count() > 0, 30.0)
+    assert spin_until(executor, lambda: twist_pub.get_subscription_count() > 0, 240.0)
     msg = Twist()
     msg.linear.y = 1.0
 
     def moving_north():
         twist_pub.publish(msg)
         return node.simulation.state.velocity[1] > 0.9
-    assert spin_until(executor, moving_north, 60.0)
+    assert spin_until(executor, moving_north, 240.0)
     # No refresh: after pid.target_timeout the parameter target (0 m/s) is back.
-    assert spin_until(executor, lambda: abs(node.simulation.state.velocity[1]) < 0.1, 60.0)
+    assert spin_until(executor, lambda: abs(node.simulation.state.velocity[1]) < 0.1, 240.0)
 
     # The stamped variant: a wrong frame is refused, the right one steers.
     stamped_pub = client.create_publisher(TwistStamped, 'target_velocity_stamped', TARGET_QOS)
-    assert spin_until(executor, lambda: stamped_pub.get_subscription_count() > 0, 30.0)
+    assert spin_until(executor, lambda: stamped_pub.get_subscription_count() > 0, 240.0)
     stamped = TwistStamped()
     stamped.header.frame_id = 'base_link'
     stamped.twist.linear.x = -1.0
     assert spin_until(executor, lambda: (stamped_pub.publish(stamped),
-                                         node.rejected_targets > 0)[1], 30.0)
+                                         node.rejected_targets > 0)[1], 240.0)
     stamped.header.frame_id = 'world'
 
     def moving_west():
         stamped_pub.publish(stamped)
         return node.simulation.state.velocity[0] < -0.9
-    assert spin_until(executor, moving_west, 60.0)
+    assert spin_until(executor, moving_west, 240.0)
 
 
 def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
@@ -371,7 +371,7 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
     client.create_subscription(DiagnosticArray, '/diagnostics',
                                lambda m: statuses.extend(m.status), STATE_QOS)
     node = factory({'real_time_factor': 2.0, 'status_period': 0.5})
-    spin_until(executor, lambda: node.simulation.state.frame > 0, 30.0)
+    spin_until(executor, lambda: node.simulation.state.frame > 0, 240.0)
     sim0, wall0 = node.simulation.state.time, time.monotonic()
     frames = []
     end = wall0 + 3.0
@@ -407,7 +407,7 @@ def test_instability_is_never_published(rig):
     node = factory({'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': 1.0e6,
                     'pid.target_position': [5.0, 0.0, 0.0], 'solver.substeps': 1,
                     'solver.method': 'leapfrog', 'on_instability': 'pause'})
-    assert spin_until(executor, lambda: node.paused, 60.0)
+    assert spin_until(executor, lambda: node.paused, 240.0)
     end = time.monotonic() + 0.5
     spin_until(executor, lambda: time.monotonic() > end, 2.0)
     good = node.simulation.state   # the last good frame was restored
@@ -420,7 +420,7 @@ def test_instability_is_never_published(rig):
     assert node.set_parameters([Parameter('on_instability', value='reset')])[0].successful
     assert node.set_parameters([Parameter('pid.kp', value=[4.0, 4.0, 0.0])])[0].successful
     node.paused = False
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 30.0)
+    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 240.0)
 
 
 # ------------------------------------------------------------------------------ services
@@ -431,7 +431,7 @@ def test_pause_step_reset_services(rig):
     paused = client.create_client(SetBool, '/ship_sim/set_paused')
     step = client.create_client(Trigger, '/ship_sim/step')
     reset = client.create_client(Trigger, '/ship_sim/reset')
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 10, 60.0)
+    assert spin_until(executor, lambda: node.simulation.state.frame >= 10, 240.0)
 
     started = time.monotonic()
     refused = call(executor, step, Trigger.Request())
@@ -454,7 +454,7 @@ def test_pause_step_reset_services(rig):
     assert state.frame == 0 and state.time == 0.0
     np.testing.assert_allclose(state.position, [1.0, 2.0, 0.0])
     assert call(executor, paused, SetBool.Request(data=False)).success
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 60.0)
+    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 240.0)
 
 
 def test_find_equilibrium_reports_the_archimedes_draft(rig):

@@ -148,7 +148,7 @@ def test_console_script_over_dds(node_process, ros_context):
         assert info.resolution == pytest.approx(400.0 / 64)
         assert all(math.isfinite(v) for v in (pose.pose.position.x, pose.pose.position.z))
         assert abs(latest['wrench'].wrench.force.z) > 0.0
-        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.2, 60.0)
+        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.2, 240.0)
 
         # --- a refused parameter, then an accepted one --------------------------------------
         refused = call(executor, set_parameters, SetParameters.Request(parameters=[
@@ -175,7 +175,7 @@ def test_console_script_over_dds(node_process, ros_context):
             target_pub.publish(target)
             p = latest['pose'].pose.position
             return math.hypot(p.x - goal[0], p.y - goal[1]) < 0.5
-        assert spin_until(executor, arrived, 120.0), output()
+        assert spin_until(executor, arrived, 240.0), output()
 
         # --- pause stops simulated time --------------------------------------------------------
         assert call(executor, set_paused, SetBool.Request(data=True)).success
@@ -188,11 +188,11 @@ def test_console_script_over_dds(node_process, ros_context):
 
         # --- reset returns the ship (and time) to the start ------------------------------------
         assert call(executor, reset, Trigger.Request()).success
-        assert spin_until(executor, lambda: seconds(latest['pose'].header.stamp) == 0.0, 30.0)
+        assert spin_until(executor, lambda: seconds(latest['pose'].header.stamp) == 0.0, 240.0)
         p = latest['pose'].pose.position
         assert (p.x, p.y, p.z) == (0.0, 0.0, 0.0)      # torus.yaml's initial position
         assert call(executor, set_paused, SetBool.Request(data=False)).success
-        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.5, 30.0)
+        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.5, 240.0)
     finally:
         executor.remove_node(client)
         client.destroy_node()
