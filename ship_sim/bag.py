@@ -21,6 +21,7 @@ topic                  type                               when
 ``/tf``                tf2_msgs/msg/TFMessage             with ``/pose``: frame_id -> child
 =====================  =================================  ==================================
 
+The hull marker carries the render mesh in the body frame and the ship's pose (as the node's).
 Schedules follow the node: the first frame publishes everything, later frames publish a
 topic of rate r when an instant k / r lies in (previous time, time].  The node's
 ``/diagnostics`` (wall-clock status) has no offline counterpart and is not recorded.
@@ -77,7 +78,7 @@ TOPICS: dict[str, tuple[str, Qos]] = {
 }
 # The node's hull marker: namespace = node name, this colour (r, g, b, a).
 HULL_NAMESPACE = 'ship_sim'
-HULL_COLOR = (0.75, 0.3, 0.2, 1.0)
+HULL_COLOR = (0.8, 0.8, 0.8, 1.0)
 
 
 def nanoseconds(seconds: float) -> int:
@@ -214,24 +215,34 @@ def tf_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> 
     return _T['tf2_msgs/msg/TFMessage'](transforms=[transform])
 
 
-def hull_message(points: np.ndarray, time_ns: int, frame_id: str,
+def hull_message(points: Sequence[Any], state: Any, time_ns: int, frame_id: str,
                  namespace: str = HULL_NAMESPACE) -> Any:
-    """TRIANGLE_LIST marker of world-frame corner points (3 per face), as the node's."""
+    """The node's hull marker: TRIANGLE_LIST of body-frame corner points (3 per face, model
+    frame relative to the COM) placed in ``frame_id`` by ``pose`` = the ship's pose, so
+    ``pose * points`` are the world render vertices (thesis 2.6).  ``points``: Point objects
+    from :func:`hull_points` (built once)."""
     marker = _T['visualization_msgs/msg/Marker']
     r, g, b, a = HULL_COLOR
     return marker(
         header=_header(time_ns, frame_id), ns=namespace, id=0, type=marker.TRIANGLE_LIST,
-        action=marker.ADD, pose=_pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)),
+        action=marker.ADD, pose=_pose(state.position, state.orientation),
         scale=_vector((1.0, 1.0, 1.0)),
         color=_T['std_msgs/msg/ColorRGBA'](r=r, g=g, b=b, a=a),
         lifetime=_T['builtin_interfaces/msg/Duration'](sec=0, nanosec=0), frame_locked=False,
-        points=[_point(p) for p in points], colors=[], texture_resource='',
+        points=list(points), colors=[], texture_resource='',
         texture=_T['sensor_msgs/msg/CompressedImage'](
             header=_header(0, ''), format='', data=np.zeros(0, dtype=np.uint8)),
         uv_coordinates=[], text='', mesh_resource='',
         mesh_file=_T['visualization_msgs/msg/MeshFile'](
             filename='', data=np.zeros(0, dtype=np.uint8)),
         mesh_use_embedded_materials=False)
+
+
+def hull_points(hull: Any) -> list[Any]:
+    """Body-frame corner Points of the render mesh (``telemetry.hull_triangles``)."""
+    body = telemetry.hull_triangles(np.asarray(hull.render_vertices) - hull.center_of_mass,
+                                    hull.render_faces)
+    return [_point(p) for p in body]
 
 
 class RateGate:
@@ -305,6 +316,7 @@ class BagWriter:
                 continue
             self.bag.add_topic(self.topic(name), msgtype, [qos])
         self._info_written = False
+        self._hull_points: Optional[list] = None
 
     def write(self, state: Any) -> None:
         bag = self.bag
@@ -330,12 +342,10 @@ class BagWriter:
             bag.write(self.topic('wave_height'), grid_message(grid, time_ns, self.frame_id),
                       time_ns)
         if self.hull_gate.due(state.time):
-            hull = self.sim.hull
-            world = telemetry.world_points(hull.render_vertices, hull.center_of_mass,
-                                           state.position, state.orientation)
-            points = telemetry.hull_triangles(world, hull.render_faces)
-            bag.write(self.topic('hull'), hull_message(points, time_ns, self.frame_id),
-                      time_ns)
+            if self._hull_points is None:
+                self._hull_points = hull_points(self.sim.hull)
+            bag.write(self.topic('hull'), hull_message(self._hull_points, state, time_ns,
+                                                       self.frame_id), time_ns)
 
     def close(self) -> None:
         if self.bag is not None:
