@@ -30,7 +30,7 @@ from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 
-from ship_sim.analysis import state_row, SummaryWriter, write_summary
+from ship_sim.analysis import SummaryWriter, write_summary
 from ship_sim.config import Config
 from ship_sim.errors import ShipSimError
 from ship_sim.plots import PlotWriter
@@ -129,21 +129,6 @@ def experiment_config(exp: Experiment, substeps: int, extra: Sequence[str] = ())
                        overrides=overrides)
 
 
-class _CsvWriter:
-    """trajectory.csv rows as ``ship-sim run`` writes them."""
-
-    def open(self, out_dir: str, sim: Any) -> None:
-        from ship_sim.analysis import COLUMNS
-        self._stream = open(os.path.join(out_dir, 'trajectory.csv'), 'w', encoding='utf-8')
-        self._stream.write(','.join(COLUMNS) + '\n')
-
-    def write(self, state: Any) -> None:
-        self._stream.write(','.join(f'{v:.10g}' for v in state_row(state)) + '\n')
-
-    def close(self) -> None:
-        self._stream.close()
-
-
 def _start_pose(exp: Experiment, config: Config) -> tuple[Config, dict]:
     """Apply the experiment's start rule; return the config and what was found."""
     if exp.start == 'config':
@@ -177,6 +162,7 @@ def run_experiment(exp: Experiment, out_root: str, frames: int = FRAMES,
                    substeps: int = SUBSTEPS, extra: Sequence[str] = (),
                    plots: bool = True) -> dict[str, Any]:
     """Simulate one experiment into ``out_root/NAME``; return its results row."""
+    from ship_sim.commands.run import ParamsYamlWriter, TrajectoryCsvWriter
     from ship_sim.simulation import Simulation
     began = time.perf_counter()
     out_dir = os.path.join(out_root, exp.name)
@@ -184,10 +170,8 @@ def run_experiment(exp: Experiment, out_root: str, frames: int = FRAMES,
     config = experiment_config(exp, substeps, extra)
     config, start_info = _start_pose(exp, config)
     sim = Simulation(config)
-    with open(os.path.join(out_dir, 'params.yaml'), 'w', encoding='utf-8') as stream:
-        stream.write(config.to_params_yaml())
     summary_writer = SummaryWriter()
-    writers: list[Any] = [_CsvWriter(), summary_writer]
+    writers: list[Any] = [TrajectoryCsvWriter(), ParamsYamlWriter(), summary_writer]
     if plots:
         writers.append(PlotWriter(title=exp.name))
     for writer in writers:
@@ -708,7 +692,8 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
                 ax.grid(alpha=0.3)
         axes[0, 0].set_ylabel('COM height z (m)')
         axes[1, 0].set_ylabel('tilt (deg)')
-        axes[0, 0].legend(fontsize=8, title='damping', title_fontsize=8)
+        if axes[0, 0].get_legend_handles_labels()[0]:
+            axes[0, 0].legend(fontsize=8, title='damping', title_fontsize=8)
         fig.tight_layout()
         path = os.path.join(out_root, f'{hull}_damping.png')
         fig.savefig(path, dpi=100)
