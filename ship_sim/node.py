@@ -237,7 +237,9 @@ class ShipSimNode(Node):
         self._achieved_rtf = 0.0
         self._frame_cost = 0.0  # s, exponential average of one step() call
         self._publish_cost = 0.0  # s, exponential average of one frame's state publishing
-        self.totals = {'frames': 0, 'step_seconds': 0.0, 'publish_seconds': 0.0}
+        # wall and CPU (this thread) seconds spent stepping and publishing, for benchmarks
+        self.totals = {'frames': 0, 'step_seconds': 0.0, 'step_cpu_seconds': 0.0,
+                       'publish_seconds': 0.0}
         self._hull_marker: Optional[Marker] = None
 
         self.add_pre_set_parameters_callback(self._pre_set_parameters)
@@ -479,7 +481,7 @@ class ShipSimNode(Node):
         """Advance one frame and publish; False when the state became unusable."""
         previous = self.simulation.state
         snapshot = self.simulation.snapshot()
-        started = time.perf_counter()
+        started, started_cpu = time.perf_counter(), time.thread_time()
         try:
             state = self.simulation.step(1)
             problem = _unusable(state)
@@ -487,6 +489,7 @@ class ShipSimNode(Node):
             state, problem = None, str(error)
         elapsed = time.perf_counter() - started
         self.totals['step_seconds'] += elapsed
+        self.totals['step_cpu_seconds'] += time.thread_time() - started_cpu
         self._frame_cost = elapsed if self._frame_cost == 0.0 else (
             0.9 * self._frame_cost + 0.1 * elapsed)
         if problem:

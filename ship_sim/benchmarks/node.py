@@ -66,6 +66,8 @@ def _measure(config: Config, seconds: float, domain: int) -> dict:
             'cpu': cpu / wall,
             'step_ms': 1e3 * (node.totals['step_seconds'] - totals0['step_seconds'])
             / max(frames, 1),
+            'step_cpu_ms': 1e3 * (node.totals['step_cpu_seconds']
+                                  - totals0['step_cpu_seconds']) / max(frames, 1),
             'publish_ms': 1e3 * (node.totals['publish_seconds'] - totals0['publish_seconds'])
             / max(frames, 1),
             'frames': frames, 'received': received['n'],
@@ -105,17 +107,21 @@ def run(config: Config, args: argparse.Namespace) -> None:
     try:
         print(f'node at real_time_factor 1.0, {seconds:g} s wall each (20 fps x 100 substeps, '
               'composition4, mild Ochi sea, default publishing):')
-        print(f"{'hull':<15}{'triangles':>10}{'RTF':>7}{'CPU':>7}{'step ms':>9}"
-              f"{'pub ms':>8}{'state ms':>9}{'grid ms':>9}{'hull ms':>9}")
+        print(f"{'hull':<15}{'triangles':>10}{'RTF':>7}{'CPU':>7}{'CPU/sim':>8}{'step ms':>9}"
+              f"{'step CPU':>9}{'pub ms':>8}{'state ms':>9}{'grid ms':>9}{'hull ms':>9}")
         for mesh in ('builtin:torus', 'builtin:cargo'):
             values = dict(THESIS, **{'ship.mesh': mesh})
             result = _measure(config.replace(values), seconds, domain)
             print(f"{mesh:<15}{result['triangles']:>10}{result['rtf']:>7.2f}"
-                  f"{result['cpu']:>7.2f}{result['step_ms']:>9.2f}{result['publish_ms']:>8.3f}"
+                  f"{result['cpu']:>7.2f}{result['cpu'] / max(result['rtf'], 1e-9):>8.2f}"
+                  f"{result['step_ms']:>9.2f}{result['step_cpu_ms']:>9.2f}"
+                  f"{result['publish_ms']:>8.3f}"
                   f"{result['state_ms']:>9.3f}{result['grid_ms']:>9.2f}"
                   f"{result['hull_ms']:>9.2f}", flush=True)
         print('RTF = simulated s per wall s; CPU = process CPU s per wall s (1.0 = one core); '
-              'step = one compiled frame; pub = all publishing per frame (amortised); '
+              'CPU/sim = CPU s per simulated s (> 1: one idle core cannot hold real time); '
+              'step = one compiled frame (wall, and CPU of this thread); pub = all publishing '
+              'per frame (amortised); '
               'state = pose+twist+odom+wrench once; grid = one 32FC1 wave_height; hull = one '
               'marker.')
     finally:
