@@ -203,3 +203,17 @@ def test_console_script_over_dds(node_process, ros_context):
     assert process.wait(timeout=30) == 0, output()
     text = output()
     assert 'rtf = ' in text and 'Traceback' not in text, text
+
+
+def test_console_script_refuses_a_bad_configuration(ros_domain):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    result = subprocess.run(
+        node_command() + ['--ros-args', '-p', 'ocean.grid_size:=100', '-p', 'densty:=1000.0'],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "'densty'" in result.stderr                        # a typo is named
+    errors = [line for line in result.stderr.splitlines() if 'error:' in line]
+    assert errors == ["ship_sim_node: error: parameter 'ocean.grid_size' expects a power of "
+                      'two, got 100.'], result.stderr
+    assert 'Traceback' not in result.stderr
