@@ -127,6 +127,19 @@ def test_every_config_file_loads_and_names_parameters():
     assert storm['pid.kd'] == (1000.0, 1000.0, 1000.0)
 
 
+@pytest.mark.parametrize('names', [
+    ('torus', 'sea_storm', 'damping_both'), ('torus', 'sea_flat', 'damping_pid'),
+    ('cargo', 'sea_mild', 'pid_animation'), ('cargo', 'cargo_nose_heavy', 'sea_flat'),
+    ('cargo', 'sea_storm', 'art_storm')])
+def test_scenario_layerings_build_a_simulation(names):
+    from ship_sim.simulation import Simulation
+    config = Config.load([str(ROOT / 'config' / f'{name}.yaml') for name in names])
+    simulation = Simulation(config)   # the ocean and hull accept them too
+    assert np.all(np.isfinite(simulation.state.position))
+    if 'pid_animation' in names:
+        assert simulation.state.position[0] == -200.0   # starts at the first keyframe
+
+
 def test_readme_lists_every_parameter_topic_and_service():
     readme = (ROOT / 'README.md').read_text()
     section = readme.split('## The ROS 2 node', 1)[1].split('\n## ', 1)[0]
