@@ -70,7 +70,9 @@ T_AM = 6             # (3,) A (r x n), m^3
 T_AREA = 9           # A, m^2
 T_RADIUS = 10        # max distance of a vertex from the centroid, m
 T_N = 11             # (3,) unit normal
-TRI_COLS = 14
+T_KEY_CENTROID = 14  # centroid height along the model z axis above the COM (rows sorted by it)
+T_KEY_LOWEST = 15    # min over this and all later rows of (that height - radius)
+TRI_COLS = 16
 
 # --- parameter vector layout (float64) ------------------------------------------------------
 P_DENSITY = 0        # kg/m^3
@@ -100,7 +102,9 @@ P_ANGULAR_DAMPING = 41  # fraction per solver step
 P_LINEAR_DAMPING = 42   # 1/s
 P_BOX_CENTER = 43    # (3,) centre of the hull's bounding box, principal frame, m
 P_BOX_HALF = 46      # (3,) its half extents, m
-PARAM_SIZE = 49
+P_UP = 49            # (3,) the model z axis in the principal frame
+P_REACH = 52         # max distance of a hull point from the model z axis through the COM, m
+PARAM_SIZE = 53
 
 # --- integer mode vector --------------------------------------------------------------------
 M_SUBSTEPS = 0
@@ -432,6 +436,34 @@ def _piece(acc, area, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z, d0, d1, d2, n
 
 
 @njit(cache=True)
+def active_rows(tri, rot, pz, zmax, params, column):
+    """Rows [0, n) that can be wet; every later row is certainly above ``zmax``.
+
+    The table is sorted by height along the model z axis (``column`` holds a non-decreasing
+    lower bound of each row's lowest point).  A point at height ``z_m`` along that axis and
+    horizontal distance ``rho <= P_REACH`` from it is at world height ``>= p_z + z_m cos(tilt)
+    - rho sin(tilt)``; a binary search finds the first row above the cut.
+    """
+    n = tri.shape[0]
+    up = (rot[2, 0] * params[P_UP] + rot[2, 1] * params[P_UP + 1]
+          + rot[2, 2] * params[P_UP + 2])                   # cos(tilt)
+    if up <= 1e-3:
+        return n                                            # capsized: no cut
+    tilt = math.sqrt(max(0.0, 1.0 - up * up))
+    cut = (zmax - pz + tilt * params[P_REACH]) / up
+    cut += 1e-9 * (1.0 + abs(cut))
+    lo = 0
+    hi = n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if tri[mid, column] > cut:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(cache=True)
 def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
                      eta0, rate0, eta1, rate1, win, winfo, acc):
     """Pressure load at pose (rot, p) and time t, in the principal body frame.
@@ -462,8 +494,8 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
     r20 = rot[2, 0]
     r21 = rot[2, 1]
     r22 = rot[2, 2]
-    n_tri = tri.shape[0]
     if modes[M_HYDRO] == HYDRO_CENTROID:
+        n_tri = active_rows(tri, rot, pz, max(zmax_in, zmax_out), params, T_KEY_CENTROID)
         fx = 0.0
         fy = 0.0
         fz = 0.0
@@ -506,6 +538,7 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
         acc[5] = mz
         acc[6] = wet
     else:
+        n_tri = active_rows(tri, rot, pz, max(zmax_in, zmax_out), params, T_KEY_LOWEST)
         for a in range(n_tri):
             rx = tri[a, 0]
             ry = tri[a, 1]

@@ -106,10 +106,14 @@ class Simulation:
         self._axes_quat = Rotation.from_matrix(axes).as_quat()
         self._axes_quat_conj = self._axes_quat * np.array([-1.0, -1.0, -1.0, 1.0])
         com = np.asarray(hull.center_of_mass, float)
-        r = (np.asarray(hull.centroids, float) - com) @ axes          # principal frame
-        n = np.asarray(hull.normals, float) @ axes
-        area = np.asarray(hull.areas, float)
-        corners = (np.asarray(hull.vertices, float)[hull.faces] - com) @ axes   # (F, 3, 3)
+        # Triangles sorted bottom to top (model z): the kernel's "certainly dry" test then
+        # splits the table into two runs and its branch is predictable.  Sums only reorder.
+        order = np.argsort(np.asarray(hull.centroids, float)[:, 2], kind='stable')
+        r = (np.asarray(hull.centroids, float)[order] - com) @ axes   # principal frame
+        n = np.asarray(hull.normals, float)[order] @ axes
+        area = np.asarray(hull.areas, float)[order]
+        faces = np.asarray(hull.faces)[order]
+        corners = (np.asarray(hull.vertices, float)[faces] - com) @ axes   # (F, 3, 3)
         tri = np.zeros((len(area), kernel.TRI_COLS))
         tri[:, kernel.T_R:kernel.T_R + 3] = r
         tri[:, kernel.T_AN:kernel.T_AN + 3] = area[:, None] * n
@@ -117,10 +121,18 @@ class Simulation:
         tri[:, kernel.T_AREA] = area
         tri[:, kernel.T_RADIUS] = np.linalg.norm(corners - r[:, None, :], axis=2).max(axis=1)
         tri[:, kernel.T_N:kernel.T_N + 3] = n
+        up = axes[2, :]                                    # model z axis, principal coords
+        height = r @ up                                    # sorted ascending (see above)
+        tri[:, kernel.T_KEY_CENTROID] = height
+        lowest = height - tri[:, kernel.T_RADIUS]
+        tri[:, kernel.T_KEY_LOWEST] = np.minimum.accumulate(lowest[::-1])[::-1]
+        self._up = up
+        self._reach = float(np.max(np.linalg.norm(
+            corners - (corners @ up)[:, :, None] * up, axis=2)))
         self._tri = np.ascontiguousarray(tri)
         self._verts = np.ascontiguousarray(corners.reshape(-1, 9))
         self._moments = moments
-        self._first_moment = (np.asarray(hull.masses, float)[:, None] * r).sum(axis=0)
+        self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)
         self._bow = axes[0, :].copy()                      # model x axis, principal coords
         flat = corners.reshape(-1, 3)
         self._box = (0.5 * (flat.max(axis=0) + flat.min(axis=0)),
@@ -165,6 +177,8 @@ class Simulation:
         p[kernel.P_LINEAR_DAMPING] = ctl.linear_damping
         p[kernel.P_BOX_CENTER:kernel.P_BOX_CENTER + 3] = self._box[0]
         p[kernel.P_BOX_HALF:kernel.P_BOX_HALF + 3] = self._box[1]
+        p[kernel.P_UP:kernel.P_UP + 3] = self._up
+        p[kernel.P_REACH] = self._reach
         if hasattr(self, '_params'):
             p[kernel.P_GRID_T0] = self._params[kernel.P_GRID_T0]
             p[kernel.P_GRID_T1] = self._params[kernel.P_GRID_T1]

@@ -86,6 +86,8 @@ CASES = [
     ('builtin:torus', (3.3, -2.1, 0.2), (0.3, -0.2, 1.0)),
     ('builtin:box', (-41.0, 95.5, -0.3), (0.1, 0.25, -2.0)),      # across the periodic wrap
     ('builtin:cargo', (10.0, 5.0, 0.0), (0.05, -0.03, 0.7)),
+    ('builtin:box', (5.0, 3.0, 0.5), (1.2, 0.4, 0.3)),           # steep heel: the row cut
+    ('builtin:cargo', (-20.0, 7.0, 3.0), (2.9, 0.1, -1.2)),      # capsized: no row cut
 ]
 
 
