@@ -346,6 +346,23 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
     assert node.rejected_targets == rejected
 
 
+def test_target_yaw_steers_the_heading(rig):
+    factory, executor, client = rig
+    node = factory(dict(QUICK_PID, **{'pid.heading.enabled': True, 'pid.heading.kp': 4.0,
+                                      'pid.heading.kd': 4.0}))
+    pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+    msg = PoseStamped()
+    msg.header.frame_id = 'world'
+    (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
+     msg.pose.orientation.w) = telemetry.quaternion_from_yaw(math.pi / 2)
+
+    def heading_north():
+        pose_pub.publish(msg)
+        yaw = telemetry.yaw_from_quaternion(node.simulation.state.orientation)
+        return abs(yaw - math.pi / 2) < 0.05
+    assert spin_until(executor, heading_north, 240.0)
+
+
 def test_velocity_target_and_timeout(rig):
     factory, executor, client = rig
     node = factory(dict(QUICK_PID, **{'pid.kp': [0.0, 0.0, 0.0], 'pid.target_timeout': 0.5,
