@@ -29,7 +29,7 @@ LIGHT = np.array([0.35, -0.45, 0.82]) / np.linalg.norm([0.35, -0.45, 0.82])
 GRAZING = np.array([0.8, -0.35, 0.35]) / np.linalg.norm([0.8, -0.35, 0.35])
 HULL_RGB = np.array([0.75, 0.3, 0.2])     # the node's hull marker colour
 WATER_RGB = np.array([0.12, 0.36, 0.58])
-WATER_CELLS = 48     # quads per side of the water patch
+WATER_CELLS = 64     # quads per side of the water patch
 SKY_RGB = (0.86, 0.9, 0.95)
 
 
@@ -77,7 +77,7 @@ class Renderer:
         self.vertices = world_vertices(trajectory, hull.render_vertices, hull.center_of_mass)
         self.faces = np.asarray(hull.render_faces, dtype=np.int64)
         extent = float(np.ptp(hull.render_vertices, axis=0).max())
-        self.half = max(2.0 * extent, 6.0)  # m, half width of the chase window
+        self.half = max(0.8 * extent, 6.0)  # m, half width of the chase window
         if camera == 'fixed':
             lo = self.vertices.min(axis=(0, 1))
             hi = self.vertices.max(axis=(0, 1))
