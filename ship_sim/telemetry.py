@@ -165,7 +165,7 @@ def _fmt_vector(vector: np.ndarray) -> str:
 def _check_frame(frame: str, expected_frame: str, what: str) -> None:
     if frame not in ('', expected_frame):
         raise TargetRejected(
-            f"{what} must be in frame '{expected_frame}' (or empty), got '{frame}'.")
+            f"{what} must be in frame '{expected_frame}' (or empty), got {frame[:64]!r}.")
 
 
 @dataclass(frozen=True)
