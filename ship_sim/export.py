@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import os
+from typing import Any, Optional
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -101,9 +102,33 @@ def write_csv(transforms: Transforms, trajectory: Trajectory, path: str) -> None
                fmt=['%d'] + ['%.9g'] * 10)
 
 
+def ocean_patch(trajectory: Trajectory, ocean: Any, cells: int, margin: float
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Grid covering the track (+ margin, m): x (n+1,), y (n+1,), heights (frames, n+1, n+1)
+    sampled from the run's (seeded, rebuilt) ocean, world z including the sea level."""
+    lo = trajectory.position[:, :2].min(axis=0) - margin
+    hi = trajectory.position[:, :2].max(axis=0) + margin
+    side = float(np.max(hi - lo))
+    center = 0.5 * (lo + hi)
+    xs = np.linspace(center[0] - side / 2, center[0] + side / 2, cells + 1)
+    ys = np.linspace(center[1] - side / 2, center[1] + side / 2, cells + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    heights = np.stack([ocean.sample(gx, gy, float(t)) for t in trajectory.time])
+    return xs, ys, heights
+
+
+def grid_faces(cells: int) -> np.ndarray:
+    """(cells^2, 4) counter-clockwise (seen from +z) quads of a (cells+1)^2 row-major grid."""
+    i, j = np.meshgrid(np.arange(cells), np.arange(cells), indexing='ij')
+    first = (i * (cells + 1) + j).ravel()
+    return np.stack([first, first + 1, first + cells + 2, first + cells + 1], axis=1)
+
+
 def write_usd(transforms: Transforms, vertices: np.ndarray, faces: np.ndarray, path: str,
-              frame_rate: float, name: str = 'Ship') -> None:
-    """USD stage: /Ship (Xform, animated translate + orient) over /Ship/Hull (Mesh)."""
+              frame_rate: float, name: str = 'Ship',
+              ocean: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]] = None) -> None:
+    """USD stage: /Ship (Xform, animated translate + orient) over /Ship/Hull (Mesh); with
+    ``ocean`` (from :func:`ocean_patch`) also /Ocean, a grid Mesh with time-sampled points."""
     try:
         from pxr import Gf, Sdf, Usd, UsdGeom, Vt
     except ImportError:
@@ -137,6 +162,20 @@ def write_usd(transforms: Transforms, vertices: np.ndarray, faces: np.ndarray, p
     mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
     lo, hi = points.min(axis=0), points.max(axis=0)
     mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
+    if ocean is not None:
+        xs, ys, heights = ocean
+        cells = len(xs) - 1
+        sea = UsdGeom.Mesh.Define(stage, Sdf.Path('/Ocean'))
+        quads = grid_faces(cells)
+        sea.CreateFaceVertexCountsAttr(Vt.IntArray([4] * len(quads)))
+        sea.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(quads.astype(np.int32).ravel()))
+        sea.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+        gx, gy = np.meshgrid(xs, ys)
+        attr = sea.CreatePointsAttr()
+        for frame, z in zip(transforms.frames, heights):
+            world = np.stack([gx.ravel(), gy.ravel(), z.ravel()], axis=1)
+            attr.Set(Vt.Vec3fArray.FromNumpy(mesh_points(world, transforms.up).astype(
+                np.float32)), Usd.TimeCode(float(frame)))
     stage.GetRootLayer().Save()
 
 
@@ -196,10 +235,20 @@ def write_gltf(transforms: Transforms, vertices: np.ndarray, faces: np.ndarray, 
         gltf.save_binary(path)
 
 
-def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int = 1) -> str:
-    """Export a run directory (trajectory.csv + params.yaml) to ``out``; return the path."""
+def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int = 1,
+               ocean_cells: int = 0, ocean_margin: float = 0.0) -> str:
+    """Export a run directory (trajectory.csv + params.yaml) to ``out``; return the path.
+
+    ``ocean_cells`` > 0 adds the animated ocean surface (USD only): a grid of that many cells
+    per side over the track plus ``ocean_margin`` m (default: the hull's length).
+    """
     if fmt not in FORMATS:
         raise ShipSimError(f"export --format expects one of {', '.join(FORMATS)}, got '{fmt}'.")
+    if ocean_cells and fmt != 'usd':
+        raise ShipSimError('export --ocean expects --format usd (the other formats carry '
+                           'transforms only).')
+    if ocean_cells < 0 or ocean_cells > 1024:
+        raise ShipSimError(f'export --ocean expects 1 to 1024 cells per side, got {ocean_cells}.')
     trajectory, config, hull = load_run(run_dir)
     if hull is None:
         raise ShipSimError(f"run '{run_dir}': its hull (params.yaml ship.*) cannot be loaded.")
@@ -212,8 +261,13 @@ def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int 
     elif fmt == 'csv':
         write_csv(transforms, trajectory, out)
     elif fmt == 'usd':
+        ocean = None
+        if ocean_cells > 0:
+            from ship_sim.surface import OceanSurface
+            margin = ocean_margin or float(np.ptp(hull.render_vertices, axis=0).max())
+            ocean = ocean_patch(trajectory, OceanSurface(config), ocean_cells, margin)
         write_usd(transforms, hull.render_vertices, hull.render_faces, out,
-                  float(config['solver.frame_rate']))
+                  float(config['solver.frame_rate']), ocean=ocean)
     else:
         write_gltf(transforms, hull.render_vertices, hull.render_faces, out)
     return out

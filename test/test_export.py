@@ -150,3 +150,31 @@ def test_export_of_a_missing_run_is_a_user_error(tmp_path):
          'csv'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert 'cannot be read' in result.stderr
+
+
+def test_usd_ocean_surface_is_animated_with_the_run_sea(run_dir, tmp_path):
+    from pxr import Usd, UsdGeom
+
+    from ship_sim.surface import OceanSurface
+    out = tmp_path / 'ship_ocean.usd'
+    _export(run_dir, 'usd', out, '--ocean', '8', '--ocean-margin', '5')
+    stage = Usd.Stage.Open(str(out))
+    sea = UsdGeom.Mesh(stage.GetPrimAtPath('/Ocean'))
+    attr = sea.GetPointsAttr()
+    assert len(attr.GetTimeSamples()) == FRAMES
+    assert list(sea.GetFaceVertexCountsAttr().Get()) == [4] * 64
+    ocean = OceanSurface(Config.load([str(run_dir / 'params.yaml')]))
+    trajectory, _, _ = load_run(str(run_dir))
+    for k in (0, 25):
+        points = np.array(attr.Get(Usd.TimeCode(k + 1)), dtype=float)
+        assert points.shape == (81, 3)
+        truth = ocean.sample(points[:, 0], points[:, 1], trajectory.time[k])
+        assert np.allclose(points[:, 2], truth, atol=1e-5)
+    # the grid spans the track plus the margin
+    span = np.ptp(trajectory.position[:, 0]) + 10.0
+    assert np.ptp(points[:, 0]) == pytest.approx(max(span, np.ptp(trajectory.position[:, 1])
+                                                     + 10.0), rel=1e-5)
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'export', str(run_dir), '--format', 'chan',
+         '--ocean', '8'], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and '--format usd' in result.stderr

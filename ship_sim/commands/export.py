@@ -27,11 +27,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              'and gltf.')
     parser.add_argument('--start-frame', type=int, default=1, metavar='N',
                         help='DCC frame number of trajectory frame 0 (default 1).')
+    parser.add_argument('--ocean', type=int, default=0, metavar='CELLS',
+                        help='USD only: add the animated ocean surface, a grid of CELLS x CELLS '
+                             'quads over the track (e.g. 64; prefer a binary .usd/.usdc).')
+    parser.add_argument('--ocean-margin', type=float, default=0.0, metavar='M',
+                        help='Ocean grid margin around the track in m (default: hull length).')
 
 
 def run(args: argparse.Namespace, config: Config) -> int:
     out = args.out or f'{args.run_dir.rstrip("/")}/export{SUFFIX[args.format]}'
     up = args.up or export.DEFAULT_UP[args.format]
-    path = export.export_run(args.run_dir, args.format, out, up, args.start_frame)
+    path = export.export_run(args.run_dir, args.format, out, up, args.start_frame,
+                             args.ocean, args.ocean_margin)
     print(f'{path}: {export.describe(args.format, up)}')
     return 0
