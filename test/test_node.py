@@ -429,6 +429,24 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
     assert steps.min() >= 0 and node.simulation.state.time < 1000.0 * 3.0
 
 
+def test_use_sim_time_does_not_deadlock(ros_context):
+    """The node publishes /clock and may itself run on it: its stepping timer is steady."""
+    config = Config(dict(FAST, real_time_factor=2.0))
+    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config) + [
+        Parameter('use_sim_time', value=True)])
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: node.simulation.state.time >= 1.0, 240.0)
+        # The node's ROS clock now follows the /clock it publishes itself.
+        assert spin_until(executor, lambda: node.get_clock().now().nanoseconds >= 5e8, 60.0)
+        assert node.get_clock().now().nanoseconds <= node.simulation.state.time * 1e9 + 1
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        executor.shutdown()
+
+
 def test_instability_is_never_published(rig):
     factory, executor, client = rig
     poses = []
