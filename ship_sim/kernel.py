@@ -125,7 +125,7 @@ OUT_SIZE = 8
 
 # --- small rotation helpers (scalars in, tuples out: no allocation) -------------------------
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def quat_multiply(ax, ay, az, aw, bx, by, bz, bw):
     """Hamilton product a b of x, y, z, w quaternions."""
     return (aw * bx + ax * bw + ay * bz - az * by,
@@ -134,7 +134,7 @@ def quat_multiply(ax, ay, az, aw, bx, by, bz, bw):
             aw * bw - ax * bx - ay * by - az * bz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def quat_exp(wx, wy, wz, dt):
     """Unit quaternion of the rotation by angle |w| dt about w (thesis 2.6: Rodrigues)."""
     norm = math.sqrt(wx * wx + wy * wy + wz * wz)
@@ -164,7 +164,25 @@ def quat_to_matrix(q, rot):
     rot[2, 2] = 1.0 - 2.0 * (x * x + y * y)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
+def _state_matrix(state, rot):
+    """Fill rot with the rotation matrix of the state's quaternion (no slicing)."""
+    x = state[S_QUAT]
+    y = state[S_QUAT + 1]
+    z = state[S_QUAT + 2]
+    w = state[S_QUAT + 3]
+    rot[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    rot[0, 1] = 2.0 * (x * y - z * w)
+    rot[0, 2] = 2.0 * (x * z + y * w)
+    rot[1, 0] = 2.0 * (x * y + z * w)
+    rot[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    rot[1, 2] = 2.0 * (y * z - x * w)
+    rot[2, 0] = 2.0 * (x * z - y * w)
+    rot[2, 1] = 2.0 * (y * z + x * w)
+    rot[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+
+
+@njit(cache=True, inline='always')
 def _normalize_quat(state):
     q0 = state[S_QUAT]
     q1 = state[S_QUAT + 1]
@@ -177,7 +195,7 @@ def _normalize_quat(state):
     state[S_QUAT + 3] = q3 * inv
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _rotate_world(state, wx, wy, wz, dt):
     """R <- R(w, dt) R (world-frame angular velocity), thesis (2.10)."""
     ex, ey, ez, ew = quat_exp(wx, wy, wz, dt)
@@ -190,7 +208,7 @@ def _rotate_world(state, wx, wy, wz, dt):
     _normalize_quat(state)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _rotate_body_axis(state, axis, angle):
     """R <- R exp(angle [e_axis]x): rotation about a principal body axis."""
     s = math.sin(0.5 * angle)
@@ -207,17 +225,17 @@ def _rotate_body_axis(state, axis, angle):
     _normalize_quat(state)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _free_rotation_sub(state, params, axis, dt, rot):
     """Exact flow of T_i = Pi_i^2 / (2 I_i): rotate about body axis i by Pi_i / I_i dt."""
-    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    _state_matrix(state, rot)
     # Pi_i = (R^T L)_i = column i of R . L
     pi = (rot[0, axis] * state[S_MOMENTUM] + rot[1, axis] * state[S_MOMENTUM + 1]
           + rot[2, axis] * state[S_MOMENTUM + 2])
     _rotate_body_axis(state, axis, pi * params[P_INV_INERTIA + axis] * dt)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def world_inverse_inertia_apply(rot, params, vx, vy, vz):
     """I_w^-1 v = R diag(1/I) R^T v (thesis 2.4 rotated, not re-summed)."""
     bx = rot[0, 0] * vx + rot[1, 0] * vy + rot[2, 0] * vz
@@ -231,7 +249,7 @@ def world_inverse_inertia_apply(rot, params, vx, vy, vz):
             rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def world_inertia_apply(rot, params, vx, vy, vz):
     """I_w v = R diag(I) R^T v."""
     bx = (rot[0, 0] * vx + rot[1, 0] * vy + rot[2, 0] * vz) * params[P_INERTIA]
@@ -242,7 +260,7 @@ def world_inertia_apply(rot, params, vx, vy, vz):
             rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _yaw(rot, params):
     """Heading of the model x (bow) axis in the world, rad."""
     bx = params[P_BOW]
@@ -252,7 +270,7 @@ def _yaw(rot, params):
                       rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _target(params, modes, key_times, key_pos, t, out_p, out_v):
     """PID target position and velocity at time t (fixed or keyframe trajectory)."""
     if modes[M_TRAJECTORY] != 0:
@@ -339,7 +357,7 @@ def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot,
         winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL]
         winfo[W_ZMAX] = params[P_SEA_LEVEL]
         return 0
-    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    _state_matrix(state, rot)
     cell = params[P_CELL]
     span = params[P_GRID_T1] - params[P_GRID_T0]
     speed = math.sqrt(state[S_VEL] ** 2 + state[S_VEL + 1] ** 2 + state[S_VEL + 2] ** 2)
@@ -435,7 +453,25 @@ def _piece(acc, area, u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z, d0, d1, d2, n
     acc[6] += area
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
+def hull_in_window(rot, px, py, params, winfo):
+    """True when the hull's rotated bounding box lies inside the window (all samples too)."""
+    inv_cell = 1.0 / params[P_CELL]
+    for k in range(2):
+        centre = px if k == 0 else py
+        half = 0.0
+        for m in range(3):
+            centre += rot[k, m] * params[P_BOX_CENTER + m]
+            half += abs(rot[k, m]) * params[P_BOX_HALF + m]
+        origin = winfo[W_J0] if k == 0 else winfo[W_I0]
+        last = (winfo[W_NX] if k == 0 else winfo[W_NY]) - 1.0
+        if ((centre - half) * inv_cell - origin < 0.0
+                or (centre + half) * inv_cell - origin >= last):
+            return False
+    return True
+
+
+@njit(cache=True, inline='always')
 def active_rows(tri, rot, pz, zmax, params, column):
     """Rows [0, n) that can be wet; every later row is certainly above ``zmax``.
 
@@ -494,8 +530,51 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
     r20 = rot[2, 0]
     r21 = rot[2, 1]
     r22 = rot[2, 2]
-    if modes[M_HYDRO] == HYDRO_CENTROID:
-        n_tri = active_rows(tri, rot, pz, max(zmax_in, zmax_out), params, T_KEY_CENTROID)
+    # the whole hull inside the filled window: its bound holds everywhere, no per-row checks
+    all_in = use and hull_in_window(rot, px, py, params, winfo)
+    zcut = zmax_in if all_in else max(zmax_in, zmax_out)
+    if modes[M_HYDRO] == HYDRO_CENTROID and all_in:
+        n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_CENTROID)
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        mx = 0.0
+        my = 0.0
+        mz = 0.0
+        wet = 0.0
+        one = np.uint64(1)
+        for a in range(n_tri):
+            rx = tri[a, 0]
+            ry = tri[a, 1]
+            rz = tri[a, 2]
+            z = pz + r20 * rx + r21 * ry + r22 * rz
+            if z >= zmax_in:
+                continue
+            u = (px + r00 * rx + r01 * ry + r02 * rz) * inv_cell - j0
+            v = (py + r10 * rx + r11 * ry + r12 * rz) * inv_cell - i0
+            j = np.uint64(u)
+            i = np.uint64(v)
+            ax = u - np.float64(j)
+            ay = v - np.float64(i)
+            d = sea - z + ((1.0 - ay) * ((1.0 - ax) * win[i, j] + ax * win[i, j + one])
+                           + ay * ((1.0 - ax) * win[i + one, j] + ax * win[i + one, j + one]))
+            wet += tri[a, 9] if d > 0.0 else 0.0           # thesis (2.19), branch-free
+            d = max(d, 0.0)
+            fx += d * tri[a, 3]
+            fy += d * tri[a, 4]
+            fz += d * tri[a, 5]
+            mx += d * tri[a, 6]
+            my += d * tri[a, 7]
+            mz += d * tri[a, 8]
+        acc[0] = fx
+        acc[1] = fy
+        acc[2] = fz
+        acc[3] = mx
+        acc[4] = my
+        acc[5] = mz
+        acc[6] = wet
+    elif modes[M_HYDRO] == HYDRO_CENTROID:
+        n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_CENTROID)
         fx = 0.0
         fy = 0.0
         fz = 0.0
@@ -538,7 +617,7 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
         acc[5] = mz
         acc[6] = wet
     else:
-        n_tri = active_rows(tri, rot, pz, max(zmax_in, zmax_out), params, T_KEY_LOWEST)
+        n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_LOWEST)
         for a in range(n_tri):
             rx = tri[a, 0]
             ry = tri[a, 1]
@@ -627,11 +706,11 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
         acc[i] *= -rho_g
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
               acc):
     """Pressure load (body frame, into acc) at the state's pose and time; fills rot."""
-    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    _state_matrix(state, rot)
     if win.shape[0] > 0:
         fill_window(win, winfo, params, eta0, rate0, eta1, rate1, state[S_TIME])
     hydrostatic_body(tri, verts, rot, state[S_POS], state[S_POS + 1], state[S_POS + 2],
@@ -664,12 +743,14 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 
 # --- the flows ------------------------------------------------------------------------------
 
-@njit(cache=True)
-def _drift(state, dt, params, modes, key_times, key_pos, rot, tp, tv):
-    """Positions, rotation, ocean time and error integrals advance by dt, velocities frozen."""
+@njit(cache=True, inline='always')
+def _integrals_before(state, dt, params, modes, key_times, key_pos, rot, tp, tv):
+    """Error integrals over a drift of dt, part 1; returns the heading error at its start.
+
+    PID: ``int_0^dt (p_t(t + s) - p - v s) ds`` with the target by the trapezoid rule (exact
+    for a constant or piecewise-linear target), clamped per axis (anti-windup).
+    """
     t = state[S_TIME]
-    # PID error integral: int_0^dt (p_t(t + s) - p - v s) ds (trapezoid in the target: exact
-    # for a constant or piecewise-linear one)
     if params[P_KI] != 0.0 or params[P_KI + 1] != 0.0 or params[P_KI + 2] != 0.0:
         _target(params, modes, key_times, key_pos, t, tp, tv)
         a0 = tp[0]
@@ -684,11 +765,21 @@ def _drift(state, dt, params, modes, key_times, key_pos, rot, tp, tv):
             if limit > 0.0:
                 value = min(max(value, -limit), limit)   # anti-windup
             state[S_INTEGRAL + i] = value
-    heading_ki = params[P_HEADING_KI] != 0.0
-    e0 = 0.0
-    if heading_ki:
-        quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
-        e0 = wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
+    _state_matrix(state, rot)
+    return wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
+
+
+@njit(cache=True, inline='always')
+def _integrals_after(state, dt, params, rot, e0):
+    """Error integrals, part 2: heading error integral by the trapezoid rule over the drift."""
+    _state_matrix(state, rot)
+    e1 = wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
+    state[S_HEADING] += 0.5 * dt * (e0 + e1)
+
+
+@njit(cache=True, inline='always')
+def _drift(state, dt, params, modes, rot):
+    """Positions, rotation and ocean time advance by dt, velocities frozen (2.8, 2.10)."""
     for i in range(3):
         state[S_POS + i] += state[S_VEL + i] * dt          # thesis (2.8)
     if modes[M_ROTATION] == ROTATION_THESIS:
@@ -700,14 +791,10 @@ def _drift(state, dt, params, modes, key_times, key_pos, rot, tp, tv):
         _free_rotation_sub(state, params, 2, dt, rot)
         _free_rotation_sub(state, params, 1, 0.5 * dt, rot)
         _free_rotation_sub(state, params, 0, 0.5 * dt, rot)
-    if heading_ki:
-        quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
-        e1 = wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
-        state[S_HEADING] += 0.5 * dt * (e0 + e1)
-    state[S_TIME] = t + dt
+    state[S_TIME] += dt
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _velocity_flow(state, dt, fraction, params, modes, key_times, key_pos, rot, tp, tv):
     """Exact flow over dt of the linear velocity terms (PID derivative, damping, heading kd).
 
@@ -733,7 +820,7 @@ def _velocity_flow(state, dt, fraction, params, modes, key_times, key_pos, rot, 
             state[base + i] *= factor
     kd_h = params[P_HEADING_KD]
     if kd_h > 0.0:
-        quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+        _state_matrix(state, rot)
         ux, uy, uz = world_inverse_inertia_apply(rot, params, 0.0, 0.0, 1.0)  # I_w^-1 e_z
         growth = math.expm1(-kd_h * uz * dt)    # exp(lambda dt) - 1, lambda = -kd u_z
         if momentum:
@@ -747,15 +834,27 @@ def _velocity_flow(state, dt, fraction, params, modes, key_times, key_pos, rot, 
             state[S_OMEGA + 2] += scale * uz
 
 
-@njit(cache=True)
-def _kick(state, dt, tri, verts, params, modes, key_times, key_pos, eta0, rate0, eta1, rate1,
-          win, winfo, rot, acc, tp, tv):
+@njit(cache=True, inline='always')
+def _control(state, params, modes, key_times, key_pos, rot, tp, tv, control):
+    """PID (2.24) position and integral force and the heading torque at the current pose.
+
+    control[0:3] = force (N, world), control[3] = torque about world z (N m).  The velocity
+    terms (kd) are exact flows in :func:`_velocity_flow`.
+    """
+    _target(params, modes, key_times, key_pos, state[S_TIME], tp, tv)
+    for i in range(3):
+        control[i] = (params[P_KP + i] * (tp[i] - state[S_POS + i])
+                      + params[P_KI + i] * state[S_INTEGRAL + i])
+    _state_matrix(state, rot)
+    error = wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
+    control[3] = params[P_HEADING_KP] * error + params[P_HEADING_KI] * state[S_HEADING]
+
+
+@njit(cache=True, inline='always')
+def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc,
+          control):
     """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11)."""
     _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
-    px = state[S_POS]
-    py = state[S_POS + 1]
-    pz = state[S_POS + 2]
-    t = state[S_TIME]
     mass = params[P_MASS]
     g = params[P_GRAVITY]
     fx = rot[0, 0] * acc[0] + rot[0, 1] * acc[1] + rot[0, 2] * acc[2]
@@ -771,16 +870,10 @@ def _kick(state, dt, tri, verts, params, modes, key_times, key_pos, eta0, rate0,
           + rot[1, 2] * params[P_FIRST_MOMENT + 2])
     tx += -sy * g
     ty += sx * g
-    # PID (2.24) position and integral terms (the derivative term is in _velocity_flow)
-    if (params[P_KP] != 0.0 or params[P_KP + 1] != 0.0 or params[P_KP + 2] != 0.0
-            or params[P_KI] != 0.0 or params[P_KI + 1] != 0.0 or params[P_KI + 2] != 0.0):
-        _target(params, modes, key_times, key_pos, t, tp, tv)
-        fx += params[P_KP] * (tp[0] - px) + params[P_KI] * state[S_INTEGRAL]
-        fy += params[P_KP + 1] * (tp[1] - py) + params[P_KI + 1] * state[S_INTEGRAL + 1]
-        fz += params[P_KP + 2] * (tp[2] - pz) + params[P_KI + 2] * state[S_INTEGRAL + 2]
-    if params[P_HEADING_KP] != 0.0 or params[P_HEADING_KI] != 0.0:
-        error = wrap_angle(params[P_HEADING_TARGET] - _yaw(rot, params))
-        tz += params[P_HEADING_KP] * error + params[P_HEADING_KI] * state[S_HEADING]
+    fx += control[0]                     # PID position + integral terms (zero when off)
+    fy += control[1]
+    fz += control[2]
+    tz += control[3]                     # heading torque
     inv_m = dt / mass
     state[S_VEL] += fx * inv_m                               # thesis (2.9)
     state[S_VEL + 1] += fy * inv_m
@@ -799,7 +892,7 @@ def _kick(state, dt, tri, verts, params, modes, key_times, key_pos, eta0, rate0,
 @njit(cache=True)
 def sync_angular(state, params, modes, rot):
     """Make omega and L consistent (L = I_w omega) from the mode's own variable."""
-    quat_to_matrix(state[S_QUAT:S_QUAT + 4], rot)
+    _state_matrix(state, rot)
     if modes[M_ROTATION] == ROTATION_THESIS:
         lx, ly, lz = world_inertia_apply(rot, params, state[S_OMEGA], state[S_OMEGA + 1],
                                          state[S_OMEGA + 2])
@@ -830,26 +923,48 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     acc = np.empty(7)
     tp = np.empty(3)
     tv = np.empty(3)
+    control = np.zeros(4)
     winfo = np.zeros(WIN_INFO_SIZE)
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
     evaluations = 0
+    # What is switched on, decided once per frame: the guards are loop-invariant, so the
+    # compiler hoists them and a switched-off controller costs nothing in the loop.
+    need_integral = (params[P_KI] != 0.0 or params[P_KI + 1] != 0.0 or params[P_KI + 2] != 0.0
+                     or params[P_HEADING_KI] != 0.0)
+    need_heading_integral = params[P_HEADING_KI] != 0.0
+    need_control = (need_integral or params[P_KP] != 0.0 or params[P_KP + 1] != 0.0
+                    or params[P_KP + 2] != 0.0 or params[P_HEADING_KP] != 0.0)
+    need_flow = (params[P_KD] != 0.0 or params[P_KD + 1] != 0.0 or params[P_KD + 2] != 0.0
+                 or params[P_LINEAR_DAMPING] != 0.0 or params[P_ANGULAR_DAMPING] != 0.0
+                 or params[P_HEADING_KD] != 0.0)
     sync_angular(state, params, modes, rot)
     for _ in range(modes[M_SUBSTEPS]):
         for k in range(n_stage):
             dc = drift_coef[k]
             if dc != 0.0:
-                _drift(state, dc * h, params, modes, key_times, key_pos, rot, tp, tv)
+                dt = dc * h
+                e0 = 0.0
+                if need_integral:
+                    e0 = _integrals_before(state, dt, params, modes, key_times, key_pos, rot,
+                                           tp, tv)
+                _drift(state, dt, params, modes, rot)
+                if need_heading_integral:
+                    _integrals_after(state, dt, params, rot, e0)
             kc = kick_coef[k]
             if kc != 0.0:
                 half = 0.5 * kc
-                _velocity_flow(state, half * h, half, params, modes, key_times, key_pos, rot,
-                               tp, tv)
-                _kick(state, kc * h, tri, verts, params, modes, key_times, key_pos,
-                      eta0, rate0, eta1, rate1, win, winfo, rot, acc, tp, tv)
-                _velocity_flow(state, half * h, half, params, modes, key_times, key_pos, rot,
-                               tp, tv)
+                if need_flow:
+                    _velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
+                                   rot, tp, tv)
+                if need_control:
+                    _control(state, params, modes, key_times, key_pos, rot, tp, tv, control)
+                _kick(state, kc * h, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                      winfo, rot, acc, control)
+                if need_flow:
+                    _velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
+                                   rot, tp, tv)
                 evaluations += 1
     sync_angular(state, params, modes, rot)
     _evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
