@@ -1,0 +1,217 @@
+"""Dynamics benchmark: the compiled frame step against real time and against plain numpy.
+
+At the thesis' settings (20 fps x 100 solver steps, composition4 = 5 force evaluations per
+step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
+``builtin:cargo`` started at their calm-water equilibrium, measured side by side in one run:
+
+- CPU time per frame of :meth:`Simulation.step` (one core: process CPU time; the kernel and
+  scipy's FFT are single-threaded here), split into the ocean's ``height_and_rate`` (one per
+  frame) and the rest (the compiled kernel + Python glue);
+- the real-time factor (simulated seconds per CPU second) of the whole step and of the kernel
+  alone, and triangle evaluations per second (triangles x force evaluations of a frame; the
+  rows the kernel proves dry are counted too, since resolving them is part of the work);
+- the same solver step written straightforwardly in numpy (vectorised over triangles, a Python
+  loop over the composition's stages, ``thesis`` rotation), timed over a few solver steps,
+  and the kernel in the same rotation mode; their states are compared after those steps.
+
+Targets (issue 3): torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Optional
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ship_sim import integrators
+from ship_sim.config import Config
+from ship_sim.hull import load_hull
+from ship_sim.simulation import Simulation
+
+THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
+          'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
+          'hydrostatics.method': 'centroid', 'ship.start_at_equilibrium': True,
+          'pid.enabled': False, 'pid.heading.enabled': False, 'damping.angular': 0.0,
+          'damping.linear': 0.0}
+HULLS = ('builtin:torus', 'builtin:cargo')
+TARGETS = {'builtin:torus': 20.0, 'builtin:cargo': 1.0}
+SPEEDUP_TARGET = 30.0
+
+
+class NumpyStep:
+    """The thesis' solver step in plain numpy: same forces (2.19), same composition, thesis
+    rotation (omega += I_w^-1 tau h), same ocean interpolation (Hermite in time, bilinear)."""
+
+    def __init__(self, sim: Simulation) -> None:
+        hull = sim.hull
+        self.r = np.asarray(hull.centroids, float) - hull.center_of_mass   # model frame
+        self.n = np.asarray(hull.normals, float)
+        self.area = np.asarray(hull.areas, float)
+        self.mass = float(hull.total_mass)
+        self.first = (np.asarray(hull.masses)[:, None] * self.r).sum(axis=0)
+        self.inv_inertia = np.linalg.inv(np.asarray(hull.inertia, float))
+        self.rho_g = sim.config['density'] * sim.config['gravity']
+        self.g = sim.config['gravity']
+        self.sea = sim.ocean.sea_level
+        self.cell = sim.ocean.cell_size
+        self.fractions = integrators.leapfrog_fractions(sim.config['solver.method'])
+        self.h = 1.0 / (sim.frame_rate * sim.config['solver.substeps'])
+
+    def heights(self, grids, t0, t1, x, y, t):
+        eta0, rate0, eta1, rate1 = grids
+        n = eta0.shape[0]
+        span = t1 - t0
+        s = (t - t0) / span
+        b = ((1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2 * span, s * s * (3 - 2 * s),
+             -s * s * (1 - s) * span)
+        u, v = x / self.cell, y / self.cell
+        fu, fv = np.floor(u), np.floor(v)
+        ax, ay = u - fu, v - fv
+        j0 = fu.astype(np.int64) % n
+        i0 = fv.astype(np.int64) % n
+        j1, i1 = (j0 + 1) % n, (i0 + 1) % n
+
+        def node(i, j):
+            return b[0] * eta0[i, j] + b[1] * rate0[i, j] + b[2] * eta1[i, j] + b[3] * rate1[i, j]
+        return ((1 - ay) * ((1 - ax) * node(i0, j0) + ax * node(i0, j1))
+                + ay * ((1 - ax) * node(i1, j0) + ax * node(i1, j1)))
+
+    def forces(self, p, rot, grids, t0, t1, t):
+        r = self.r @ rot.T
+        c = p + r
+        d = self.heights(grids, t0, t1, c[:, 0], c[:, 1], t) + self.sea - c[:, 2]
+        wet = d > 0.0
+        f = -self.rho_g * (d[wet] * self.area[wet])[:, None] * (self.n[wet] @ rot.T)
+        force = f.sum(axis=0)
+        torque = np.cross(r[wet], f).sum(axis=0)
+        return force, torque
+
+    def step(self, state, grids, t0, t1):
+        """One solver step: S(a1 h) ... S(ak h), each drift h/2 - kick h - drift h/2."""
+        p, q, v, w, t = state
+        for a in self.fractions:
+            dt = a * self.h
+            p, q, t = self._drift(p, q, v, w, t, 0.5 * dt)
+            rot = Rotation.from_quat(q).as_matrix()
+            force, torque = self.forces(p, rot, grids, t0, t1, t)
+            force[2] -= self.mass * self.g
+            torque += np.cross(rot @ self.first, [0.0, 0.0, -self.g])
+            v = v + force * dt / self.mass
+            w = w + rot @ self.inv_inertia @ rot.T @ torque * dt
+            p, q, t = self._drift(p, q, v, w, t, 0.5 * dt)
+        return p, q, v, w, t
+
+    @staticmethod
+    def _drift(p, q, v, w, t, dt):
+        q = (Rotation.from_rotvec(w * dt) * Rotation.from_quat(q)).as_quat()
+        return p + v * dt, q, t + dt
+
+
+def _cpu() -> float:
+    return time.process_time()
+
+
+def _timed_frames(sim: Simulation, frames: int) -> tuple[float, float]:
+    """CPU seconds of ``sim.step(frames)`` and the part spent in the ocean's FFT."""
+    spent = [0.0]
+    height_and_rate = sim.ocean.height_and_rate
+
+    def timed(t):
+        begin = _cpu()
+        result = height_and_rate(t)
+        spent[0] += _cpu() - begin
+        return result
+
+    sim.ocean.height_and_rate = timed
+    try:
+        begin = _cpu()
+        sim.step(frames)
+        total = _cpu() - begin
+    finally:
+        del sim.ocean.height_and_rate            # back to the class method
+    return total, spent[0]
+
+
+def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
+    cfg = config.replace({**THESIS, 'ship.mesh': mesh})
+    started = _cpu()
+    hull = load_hull(cfg)
+    sim = Simulation(cfg, hull=hull)
+    setup = _cpu() - started
+    sim.step(1)                                    # compile / load the numba cache
+    total, ocean = _timed_frames(sim, frames)
+    kernel = total - ocean
+    evaluations = (cfg['solver.substeps'] * integrators.force_evaluations_per_step(
+        cfg['solver.method']) + 1) * len(hull.faces) * frames
+    sim_seconds = frames / sim.frame_rate
+
+    # the kernel and the numpy step in the same ('thesis') rotation mode, same start
+    thesis = Simulation(cfg.replace({'solver.rotation': 'thesis'}), hull=hull)
+    thesis.step(1)
+    start = thesis.state
+    snapshot = thesis.snapshot()
+    t0, t1 = start.time, start.time + 1.0 / thesis.frame_rate
+    grids = thesis.ocean.height_and_rate(t0) + thesis.ocean.height_and_rate(t1)
+    initial = (start.position, start.orientation, start.velocity, start.angular_velocity,
+               start.time)
+    baseline = NumpyStep(thesis)
+    state = initial
+    begin = _cpu()
+    for _ in range(numpy_steps):
+        state = baseline.step(state, grids, t0, t1)
+    numpy_per_frame = (_cpu() - begin) / numpy_steps * cfg['solver.substeps']
+    thesis_frames = max(4, frames // 2)
+    thesis_total, thesis_ocean = _timed_frames(thesis, thesis_frames)
+    thesis_per_frame = (thesis_total - thesis_ocean) / thesis_frames
+    # same step, same h: a frame of numpy_steps solver steps in the kernel vs numpy
+    short = Simulation(thesis.config.replace({'solver.substeps': numpy_steps}), hull=hull)
+    short.restore(snapshot)
+    kernel_state = short.step(1)
+    same = NumpyStep(short)
+    state = initial
+    for _ in range(numpy_steps):
+        state = same.step(state, grids, t0, t1)
+    agreement = float(np.abs(kernel_state.position - state[0]).max())
+    return {
+        'mesh': mesh, 'triangles': len(hull.faces), 'frames': frames, 'setup_s': setup,
+        'step_ms': 1e3 * total / frames, 'ocean_ms': 1e3 * ocean / frames,
+        'kernel_ms': 1e3 * kernel / frames, 'rtf': sim_seconds / total,
+        'rtf_kernel': sim_seconds / kernel, 'tri_per_s': evaluations / kernel,
+        'numpy_ms': 1e3 * numpy_per_frame, 'thesis_kernel_ms': 1e3 * thesis_per_frame,
+        'speedup': numpy_per_frame / thesis_per_frame, 'agreement_m': agreement,
+        'grid': cfg['ocean.grid_size'], 'rotation': cfg['solver.rotation'],
+    }
+
+
+def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
+    """Print the dynamics measurements (see the module docstring)."""
+    quick = bool(getattr(args, 'quick', False))
+    frames = {'builtin:torus': 20 if quick else 200, 'builtin:cargo': 4 if quick else 40}
+    numpy_steps = 1 if quick else 3
+    rows = [_measure(config, mesh, frames[mesh], numpy_steps) for mesh in HULLS]
+    first = rows[0]
+    print('thesis settings: 20 fps x 100 solver steps, composition4 (5 force evaluations '
+          f"per step), Ochi H_s 0.54 m on a {first['grid']}^2 grid, centroid rule, rotation "
+          f"'{first['rotation']}'; one core (process CPU time), start at equilibrium")
+    header = (f"{'hull':<15}{'tris':>7}{'frames':>7}{'step ms':>9}{'ocean ms':>9}"
+              f"{'kernel ms':>10}{'RT x':>7}{'RT x kern':>10}{'tri-evals/s':>13}"
+              f"{'numpy ms':>10}{'speed-up':>9}")
+    print(header)
+    for row in rows:
+        print(f"{row['mesh']:<15}{row['triangles']:>7d}{row['frames']:>7d}"
+              f"{row['step_ms']:>9.2f}{row['ocean_ms']:>9.2f}{row['kernel_ms']:>10.2f}"
+              f"{row['rtf']:>7.2f}{row['rtf_kernel']:>10.2f}{row['tri_per_s']:>13.3e}"
+              f"{row['numpy_ms']:>10.0f}{row['speedup']:>8.0f}x")
+    print('(numpy ms and speed-up: both in rotation mode thesis, kernel '
+          + ', '.join(f"{r['thesis_kernel_ms']:.2f}" for r in rows) + ' ms per frame)')
+    for row in rows:
+        target = TARGETS[row['mesh']]
+        print(f"{row['mesh']}: real time x{row['rtf']:.2f} whole step "
+              f"(target {target:g}: {'met' if row['rtf'] >= target else 'NOT met'}), "
+              f"x{row['rtf_kernel']:.2f} without the ocean FFT; "
+              f"speed-up over numpy x{row['speedup']:.0f} (target {SPEEDUP_TARGET:g}: "
+              f"{'met' if row['speedup'] >= SPEEDUP_TARGET else 'NOT met'}); "
+              f"kernel vs numpy after {numpy_steps} step(s): {row['agreement_m']:.1e} m; "
+              f"set-up {row['setup_s']:.1f} s")
