@@ -144,3 +144,20 @@ def test_free_body_rotation_order_momentum_mode():
         assert errors[-1] > 1e-11
         measured = _orders(errors)
         assert np.all(np.abs(measured - order) < 0.25), (method, errors, measured)
+
+
+def test_merging_the_approximate_momentum_drift_would_lose_the_order():
+    """Why 'momentum' mode never fuses half drifts: fused, composition4 measures order 2."""
+    config = Config({'ship.mesh': 'builtin:box', 'ship.box_size': [3.0, 2.0, 1.0],
+                     'ocean.spectrum': 'flat', 'ocean.grid_size': 4, 'ocean.sea_level': -1e4,
+                     'solver.frame_rate': 2.0, 'solver.rotation': 'momentum',
+                     'solver.method': 'composition4',
+                     'ship.initial_angular_velocity': [0.4, 2.0, 0.3]})
+    hull = load_hull(config)
+    finals = {}
+    for n in (4, 8, 16, 64):
+        sim = Simulation(config.replace({'solver.substeps': n}), hull=hull)
+        sim._drift_coef, sim._kick_coef = integrators.stage_coefficients('composition4', True)
+        finals[n] = sim.step(5).rotation_matrix()
+    errors = [np.abs(finals[n] - finals[64]).max() for n in (4, 8)]
+    assert abs(math.log2(errors[0] / errors[1]) - 2.0) < 0.2
