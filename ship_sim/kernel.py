@@ -373,8 +373,14 @@ def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot,
         lo[k] = math.floor((centre - half - margin) / cell)
         hi[k] = math.floor((centre + half + margin) / cell) + 1.0
     n = eta0.shape[0]
-    nx = min(hi[0] - lo[0] + 1.0, 4.0 * n)
-    ny = min(hi[1] - lo[1] + 1.0, 4.0 * n)
+    if not (math.isfinite(lo[0]) and math.isfinite(lo[1]) and math.isfinite(hi[0])
+            and math.isfinite(hi[1]) and abs(lo[0]) < 1e15 and abs(lo[1]) < 1e15):
+        lo[0] = 0.0                                         # a blown-up state: no window
+        lo[1] = 0.0
+        hi[0] = -1.0
+        hi[1] = -1.0
+    nx = max(min(hi[0] - lo[0] + 1.0, 4.0 * n), 0.0)
+    ny = max(min(hi[1] - lo[1] + 1.0, 4.0 * n), 0.0)
     winfo[W_J0] = lo[0]
     winfo[W_I0] = lo[1]
     winfo[W_NX] = nx
@@ -391,10 +397,13 @@ def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot,
             value = max(eta0[gi, gj], eta1[gi, gj]) + hb * (abs(rate0[gi, gj])
                                                             + abs(rate1[gi, gj]))
             top = max(top, value)
-    winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL] + top + 1e-9 * (1.0 + abs(top))
-    winfo[W_ZMAX] = winfo[W_ZMAX_FRAME]
     nodes = nx * ny
-    return np.int64(nodes) if nodes <= WINDOW_NODES_PER_SAMPLE * n_samples else -1
+    if nodes > 0:
+        winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL] + top + 1e-9 * (1.0 + abs(top))
+    else:
+        winfo[W_ZMAX_FRAME] = params[P_ZMAX]
+    winfo[W_ZMAX] = winfo[W_ZMAX_FRAME]
+    return np.int64(nodes) if 0 < nodes <= WINDOW_NODES_PER_SAMPLE * n_samples else -1
 
 
 @njit(cache=True)
@@ -465,8 +474,9 @@ def hull_in_window(rot, px, py, params, winfo):
             half += abs(rot[k, m]) * params[P_BOX_HALF + m]
         origin = winfo[W_J0] if k == 0 else winfo[W_I0]
         last = (winfo[W_NX] if k == 0 else winfo[W_NY]) - 1.0
-        if ((centre - half) * inv_cell - origin < 0.0
-                or (centre + half) * inv_cell - origin >= last):
+        # written so that a non-finite pose answers False (never index the window with NaN)
+        if not ((centre - half) * inv_cell - origin >= 0.0
+                and (centre + half) * inv_cell - origin < last):
             return False
     return True
 

@@ -184,3 +184,25 @@ def test_frame_reports_evaluations_and_end_state_force():
     np.testing.assert_allclose(state.torque, ref.torque,
                                atol=1e-8 * (abs(ref.torque).max() + abs(ref.force).max()))
     assert math.isfinite(state.wetted_area) and state.wetted_area > 0.0
+
+
+@pytest.mark.parametrize('method', ['centroid', 'clipped'])
+def test_blown_up_state_does_not_crash_the_kernel(method):
+    """A non-finite pose gives non-finite numbers, never an out-of-bounds read."""
+    sim = _posed('builtin:torus', (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                 {'hydrostatics.method': method, 'solver.substeps': 2})
+    inputs = sim.kernel_inputs()
+    eta0, rate0 = sim.ocean.height_and_rate(0.0)
+    eta1, rate1 = sim.ocean.height_and_rate(0.05)
+    params = inputs['params'].copy()
+    params[kernel.P_GRID_T1] = 0.05
+    params[kernel.P_ZMAX] = 10.0
+    for bad in (np.nan, np.inf, -np.inf, 1e300):
+        state = inputs['state'].copy()
+        state[kernel.S_POS] = bad
+        state[kernel.S_POS + 1] = -bad
+        out = np.zeros(kernel.OUT_SIZE)
+        kernel.advance_frame(state, inputs['tri'], sim._verts, params, inputs['modes'],
+                             inputs['drift_coef'], inputs['kick_coef'], sim._key_times,
+                             sim._key_pos, eta0, rate0, eta1, rate1, out)
+        assert not np.isfinite(state[kernel.S_POS]) or abs(state[kernel.S_POS]) > 1e100
