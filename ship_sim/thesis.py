@@ -59,6 +59,7 @@ class Experiment:
     damping: str = ''
     start: str = 'config'   # 'config' | 'above_equilibrium' | 'half_period' | 'damping'
     note: str = ''
+    frames_scale: float = 1.0  # run this many times the --frames (longer experiments)
 
 
 def _grid() -> list[Experiment]:
@@ -78,6 +79,11 @@ EXPERIMENTS: tuple[Experiment, ...] = tuple(_grid()) + (
                hull='cargo', sea='mild', damping='pid animation',
                note='§3.4: kp 100, ki 200, kd 150; target x -200 -> +200 m over 500 frames, '
                     'z 3.0 m'),
+    Experiment('pid-animation-long', 'pid',
+               ('cargo.yaml', 'sea_mild.yaml', 'pid_animation.yaml'), hull='cargo', sea='mild',
+               damping='pid animation', frames_scale=4.8,
+               note='§3.4 continued: the same run for 120 s (the target rests at +200 m '
+                    'after 25 s): does the lag turn into overshoot?'),
     Experiment('art-storm', 'art', ('cargo.yaml', 'sea_storm.yaml', 'art_storm.yaml'),
                hull='cargo', sea='storm', damping='art (kd 1000, angular 0.0001, rho 900)',
                start='above_equilibrium', note='§3.7, compared with cargo-storm-none'),
@@ -165,6 +171,7 @@ def run_experiment(exp: Experiment, out_root: str, frames: int = FRAMES,
     from ship_sim.commands.run import ParamsYamlWriter, TrajectoryCsvWriter
     from ship_sim.simulation import Simulation
     began = time.perf_counter()
+    frames = max(1, int(round(frames * exp.frames_scale)))
     out_dir = os.path.join(out_root, exp.name)
     os.makedirs(out_dir, exist_ok=True)
     config = experiment_config(exp, substeps, extra)
@@ -525,6 +532,17 @@ def _c_pid_overshoot(runs):
         f'(largest lag at frame {lag_frame:.0f}); holds if > 1 m after the lag')
 
 
+def _c_pid_overshoot_long(runs):
+    over = _get(runs, 'pid-animation-long', 'tracking_max_overshoot')
+    lag = _get(runs, 'pid-animation-long', 'tracking_max_lag')
+    lag_frame = _get(runs, 'pid-animation-long', 'tracking_lag_frame')
+    over_frame = _get(runs, 'pid-animation-long', 'tracking_overshoot_frame')
+    return over > 1.0 and over_frame > lag_frame, (
+        f'over {_get(runs, "pid-animation-long", "duration"):.0f} s: largest lag {lag:.1f} m '
+        f'at frame {lag_frame:.0f}, largest overshoot {over:.1f} m at frame {over_frame:.0f} '
+        f'(holds if > 1 m after the lag)')
+
+
 def _c_art(runs):
     art_h = _get(runs, 'art-storm', 'heave_rms')
     none_h = _get(runs, 'cargo-storm-none', 'heave_rms')
@@ -601,6 +619,8 @@ CLAIMS: tuple[Claim, ...] = (
           'angular even less.', _c_cargo_storm_angular),
     Claim('3.4', 'The PID animation lags behind the moving target ...', _c_pid_lag),
     Claim('3.4', '... then overshoots it.', _c_pid_overshoot),
+    Claim('3.4', '... then overshoots it, given longer than the 500 frames (120 s run).',
+          _c_pid_overshoot_long),
     Claim('3.7', 'The art-directed storm (rho 900, kd 1000, angular 0.0001) is calmer but '
           'still rotates.', _c_art),
     Claim('3.6', 'A nose-heavy painting makes the ship trim by the head.', _c_nose),
@@ -662,6 +682,13 @@ def write_report(rows: list[dict[str, Any]], out_root: str,
 
 # --- comparison figures ---------------------------------------------------------------------
 
+# Identical curves (a 12,000 t ship hardly feels kd = 10) must stay distinguishable.
+STYLES = {'none': {'color': 'tab:blue', 'lw': 2.6, 'alpha': 0.55, 'ls': '-'},
+          'pid': {'color': 'tab:orange', 'lw': 1.2, 'ls': '--'},
+          'angular': {'color': 'tab:green', 'lw': 2.6, 'alpha': 0.55, 'ls': '-'},
+          'both': {'color': 'tab:red', 'lw': 1.2, 'ls': ':'}}
+
+
 def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
     """Heave and tilt of the four damping variants per hull and sea; PID; equilibrium."""
     import matplotlib
@@ -683,9 +710,10 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
                 if name not in done:
                     continue
                 traj = load(name)
-                axes[0, column].plot(traj.time, traj.position[:, 2], lw=1, label=damping)
+                style = STYLES[damping]
+                axes[0, column].plot(traj.time, traj.position[:, 2], label=damping, **style)
                 axes[1, column].plot(traj.time, np.degrees(tilt_angles(traj.orientation)),
-                                     lw=1, label=damping)
+                                     label=damping, **style)
             axes[0, column].set_title(f'{hull}, {sea} sea')
             axes[1, column].set_xlabel('time (s)')
             for ax in axes[:, column]:
@@ -731,11 +759,11 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
         fig.savefig(path, dpi=100)
         plt.close(fig)
         paths.append(path)
-    if 'pid-animation' in done:
-        source = os.path.join(out_root, 'pid-animation', 'track.png')
-        if os.path.exists(source):
-            import shutil
-            path = os.path.join(out_root, 'pid_animation_track.png')
+    import shutil
+    for name in ('pid-animation', 'pid-animation-long'):
+        source = os.path.join(out_root, name, 'track.png')
+        if name in done and os.path.exists(source):
+            path = os.path.join(out_root, name.replace('-', '_') + '_track.png')
             shutil.copyfile(source, path)
             paths.append(path)
     return paths

@@ -26,13 +26,15 @@ def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
     names = [r['name'] for r in rows]
     assert names == [e.name for e in thesis.EXPERIMENTS]
     assert len([e for e in thesis.EXPERIMENTS if e.group == 'grid']) == 24
+    scale = {e.name: e.frames_scale for e in thesis.EXPERIMENTS}
     for row in rows:
         assert row['error'] == ''
-        assert int(row['frames']) == 7   # frame 0 plus 6 steps
+        frames = round(6 * scale[row['name']]) + 1   # frame 0 plus the steps
+        assert int(row['frames']) == frames
         assert row['substeps'] == '4'
         summary = json.loads((out / row['name'] / 'summary.json').read_text())
-        assert summary['frames'] == 7
-        assert (out / row['name'] / 'trajectory.csv').read_text().count('\n') == 8
+        assert summary['frames'] == frames
+        assert (out / row['name'] / 'trajectory.csv').read_text().count('\n') == frames + 1
         assert (out / row['name'] / 'motion.png').stat().st_size > 1000
     markdown = (out / 'results.md').read_text()
     assert all(f'| {name} |' in markdown for name in names)
