@@ -44,6 +44,10 @@ import numpy as np
 
 from ship_sim.control import keyframe_target, wrap_angle
 
+#: LLVM flags for the triangle sums: reassociation and fused multiply-add only (no
+#: 'no-NaN/no-inf' assumptions, so a blown-up state is still handled safely).
+_SUM_FASTMATH = {'reassoc', 'contract'}
+
 # --- integer codes (no string dispatch in the hot loop) -------------------------------------
 ROTATION_THESIS = 0
 ROTATION_MOMENTUM = 1
@@ -509,7 +513,7 @@ def active_rows(tri, rot, pz, zmax, params, column):
     return lo
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_SUM_FASTMATH)
 def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
                      eta0, rate0, eta1, rate1, win, winfo, acc):
     """Pressure load at pose (rot, p) and time t, in the principal body frame.
