@@ -27,10 +27,6 @@ from ship_sim.errors import InstabilityError, MeshError, ParameterError
 from ship_sim.hull import Hull, load_hull
 from ship_sim.surface import OceanSurface
 
-#: The Hermite basis functions h10, h11 are bounded by 4/27 on [0, 1]: the interpolated height
-#: of a frame never exceeds max(eta0, eta1) + 4/27 dt (max|rate0| + max|rate1|).
-_HERMITE_BOUND = 4.0 / 27.0
-
 
 @dataclass(frozen=True)
 class ShipState:
@@ -197,15 +193,13 @@ class Simulation:
         self._limits = guard.limits_for(cfg, self.hull, self.ocean.sea_level)
 
     def _grids(self, t: float) -> tuple:
-        """(eta, rate, max eta, max |rate|) of the ocean at time t (flat: tiny zero grids)."""
+        """(eta, rate) of the ocean at time t, excluding sea level (flat: tiny zero grids)."""
         if self.ocean.is_flat:
             zero = np.zeros((1, 1))
-            return zero, zero, 0.0, 0.0
+            return zero, zero
         eta, rate = self.ocean.height_and_rate(t)
-        eta = np.ascontiguousarray(eta, dtype=np.float64)
-        rate = np.ascontiguousarray(rate, dtype=np.float64)
-        top, fastest = kernel.grid_bound(eta, rate)
-        return eta, rate, top, fastest
+        return (np.ascontiguousarray(eta, dtype=np.float64),
+                np.ascontiguousarray(rate, dtype=np.float64))
 
     def _initial_pose(self) -> tuple[np.ndarray, np.ndarray]:
         cfg = self.config
@@ -252,7 +246,7 @@ class Simulation:
         p = self._params.copy()
         p[kernel.P_GRID_T0] = self._grid_time
         p[kernel.P_GRID_T1] = self._grid_time + 1.0
-        p[kernel.P_ZMAX] = self._zmax_for(self._grid, self._grid, 0.0)
+        p[kernel.P_ZMAX] = self._outside_bound()
         eta, rate = self._grid[0], self._grid[1]
         out = np.zeros(kernel.OUT_SIZE)
         self._state[kernel.S_TIME] = self._grid_time
@@ -261,11 +255,13 @@ class Simulation:
         return self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
                                 out[kernel.O_TORQUE:kernel.O_TORQUE + 3], out[kernel.O_WET_AREA])
 
-    def _zmax_for(self, grid0: tuple, grid1: tuple, dt: float) -> float:
-        if self.ocean.is_flat:
-            return self.ocean.sea_level
-        top = max(grid0[2], grid1[2]) + _HERMITE_BOUND * abs(dt) * (grid0[3] + grid1[3])
-        return self.ocean.sea_level + top + 1e-9 * (1.0 + abs(top))
+    def _outside_bound(self) -> float:
+        """Surface bound for triangles outside the kernel's ocean window (see kernel.py).
+
+        The window under the hull carries its own tight bound; outside it (a hull moving
+        faster than the window's margin) nothing is assumed in a wavy sea.
+        """
+        return self.ocean.sea_level if self.ocean.is_flat else math.inf
 
     # --- public API -------------------------------------------------------------------------
     @property
@@ -306,7 +302,7 @@ class Simulation:
             p = self._params
             p[kernel.P_GRID_T0] = t0
             p[kernel.P_GRID_T1] = t1
-            p[kernel.P_ZMAX] = self._zmax_for(self._grid, end, t1 - t0)
+            p[kernel.P_ZMAX] = self._outside_bound()
             self._state[kernel.S_TIME] = t0
             kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
                                  self._drift_coef, self._kick_coef, self._key_times,

@@ -37,12 +37,14 @@ def _kernel_load(sim: Simulation, t0: float, t1: float, t: float, method: int,
     """World pressure force, torque about the COM and wetted area from the kernel."""
     eta0, rate0 = sim.ocean.height_and_rate(t0)
     eta1, rate1 = sim.ocean.height_and_rate(t1)
-    grid0 = (eta0, rate0) + kernel.grid_bound(eta0, rate0)
-    grid1 = (eta1, rate1) + kernel.grid_bound(eta1, rate1)
+    top0, fast0 = kernel.grid_bound(eta0, rate0)
+    top1, fast1 = kernel.grid_bound(eta1, rate1)
     params = sim.kernel_inputs()['params'].copy()
     params[kernel.P_GRID_T0] = t0
     params[kernel.P_GRID_T1] = t1
-    params[kernel.P_ZMAX] = sim._zmax_for(grid0, grid1, t1 - t0)
+    # a global surface bound (Hermite h10, h11 <= 4/27): exercises skipping outside the window
+    params[kernel.P_ZMAX] = (sim.ocean.sea_level + max(top0, top1)
+                             + 4.0 / 27.0 * (t1 - t0) * (fast0 + fast1) + 1e-9)
     modes = sim.kernel_inputs()['modes'].copy()
     modes[kernel.M_HYDRO] = method
     state = sim.kernel_inputs()['state'].copy()
