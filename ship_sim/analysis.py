@@ -19,7 +19,8 @@ gravity, sea level and the PID target) into a flat dict a person compares runs b
 - ``quarters``: heave amplitude, roll/pitch rms and maximum tilt in the first and the last
   quarter of the run (does a motion decay or grow?); ``min_draft`` (negative: the hull left
   the water), ``min_top_height`` (the hull's highest point above the sea level; negative:
-  fully submerged).
+  fully submerged); ``force_roughness`` / ``torque_roughness``: how jerky the vertical
+  hydrostatic force and the torque magnitude are from frame to frame (:func:`roughness`).
 """
 from __future__ import annotations
 
@@ -174,6 +175,22 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean((x - x.mean()) ** 2))) if len(x) else 0.0
 
 
+def roughness(signal: np.ndarray) -> Optional[float]:
+    """rms of the second difference over the rms about the mean (per frame, no unit).
+
+    A smooth signal sampled finely scores near 0 (a sine of angular frequency w sampled every
+    dt scores exactly 4 sin^2(w dt / 2)); frame-to-frame jitter scores up to 4.  Thesis figs
+    2.2/2.3: render geometry gives a jerkier force than an even proxy mesh.
+    """
+    x = np.asarray(signal, dtype=float)
+    if len(x) < 3:
+        return None
+    spread = _rms(x)
+    if spread <= 1e-12 * max(1.0, float(np.max(np.abs(x)))):
+        return None
+    return float(np.sqrt(np.mean(np.diff(x, 2) ** 2)) / spread)
+
+
 def upward_crossings(signal: np.ndarray, level: float) -> int:
     """How many times ``signal`` rises from below ``level`` to at or above it."""
     above = np.asarray(signal) >= level
@@ -246,6 +263,8 @@ def summarize(trajectory: Trajectory, hull: Any = None, config: Any = None) -> d
         'pitch_rms': [_rms(angles[s, 1]) for s in (early, late)],
         'max_tilt': [float(tilt[s].max()) for s in (early, late)],
     }
+    summary['force_roughness'] = roughness(trajectory.force[:, 2])
+    summary['torque_roughness'] = roughness(np.linalg.norm(trajectory.torque, axis=1))
     summary['max_horizontal_speed'] = float(
         np.linalg.norm(trajectory.velocity[:, :2], axis=1).max())
     sea_level = float(config['ocean.sea_level']) if config is not None else 0.0

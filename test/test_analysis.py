@@ -200,3 +200,15 @@ def test_quarters_show_a_decaying_heave_and_a_growing_roll():
     assert last < 0.05 * first
     assert quarters['roll_rms'][1] > 5 * quarters['roll_rms'][0]
     assert quarters['max_tilt'][1] > quarters['max_tilt'][0]
+
+
+def test_roughness_of_a_sampled_sine_and_of_jitter():
+    t = np.arange(2000) / FPS
+    omega = 2 * np.pi / 3.0
+    smooth = 5.0 + np.sin(omega * t)
+    # the second difference of a sampled sine is exactly -4 sin^2(w dt / 2) times the sine
+    assert analysis.roughness(smooth) == pytest.approx(4 * np.sin(omega / FPS / 2) ** 2,
+                                                       rel=2e-3)
+    jitter = smooth + 0.2 * (-1.0) ** np.arange(len(t))
+    assert analysis.roughness(jitter) > 50 * analysis.roughness(smooth)
+    assert analysis.roughness(np.full(10, 2.0)) is None
