@@ -213,33 +213,6 @@ def _rotate_world(state, wx, wy, wz, dt):
 
 
 @njit(cache=True, inline='always')
-def _rotate_body_axis(state, axis, angle):
-    """R <- R exp(angle [e_axis]x): rotation about a principal body axis."""
-    s = math.sin(0.5 * angle)
-    c = math.cos(0.5 * angle)
-    bx = s if axis == 0 else 0.0
-    by = s if axis == 1 else 0.0
-    bz = s if axis == 2 else 0.0
-    x, y, z, w = quat_multiply(state[S_QUAT], state[S_QUAT + 1], state[S_QUAT + 2],
-                               state[S_QUAT + 3], bx, by, bz, c)
-    state[S_QUAT] = x
-    state[S_QUAT + 1] = y
-    state[S_QUAT + 2] = z
-    state[S_QUAT + 3] = w
-    _normalize_quat(state)
-
-
-@njit(cache=True, inline='always')
-def _free_rotation_sub(state, params, axis, dt, rot):
-    """Exact flow of T_i = Pi_i^2 / (2 I_i): rotate about body axis i by Pi_i / I_i dt."""
-    _state_matrix(state, rot)
-    # Pi_i = (R^T L)_i = column i of R . L
-    pi = (rot[0, axis] * state[S_MOMENTUM] + rot[1, axis] * state[S_MOMENTUM + 1]
-          + rot[2, axis] * state[S_MOMENTUM + 2])
-    _rotate_body_axis(state, axis, pi * params[P_INV_INERTIA + axis] * dt)
-
-
-@njit(cache=True, inline='always')
 def world_inverse_inertia_apply(rot, params, vx, vy, vz):
     """I_w^-1 v = R diag(1/I) R^T v (thesis 2.4 rotated, not re-summed)."""
     bx = rot[0, 0] * vx + rot[1, 0] * vy + rot[2, 0] * vz
@@ -799,13 +772,63 @@ def _drift(state, dt, params, modes, rot):
     if modes[M_ROTATION] == ROTATION_THESIS:
         _rotate_world(state, state[S_OMEGA], state[S_OMEGA + 1], state[S_OMEGA + 2], dt)
     else:
-        # free rigid body, L fixed: T1(dt/2) T2(dt/2) T3(dt) T2(dt/2) T1(dt/2)
-        _free_rotation_sub(state, params, 0, 0.5 * dt, rot)
-        _free_rotation_sub(state, params, 1, 0.5 * dt, rot)
-        _free_rotation_sub(state, params, 2, dt, rot)
-        _free_rotation_sub(state, params, 1, 0.5 * dt, rot)
-        _free_rotation_sub(state, params, 0, 0.5 * dt, rot)
+        _free_drift(state, dt, params, rot)
     state[S_TIME] += dt
+
+
+@njit(cache=True, inline='always')
+def _body_turn(qx, qy, qz, qw, p0, p1, p2, axis, angle):
+    """Turn about principal body axis ``axis`` by ``angle``: q <- q (x) exp, Pi <- E^T Pi.
+
+    Pi = R^T L is the body-frame angular momentum (its ``axis`` component is unchanged).
+    """
+    sh = math.sin(0.5 * angle)
+    ch = math.cos(0.5 * angle)
+    s = 2.0 * sh * ch                                  # sin(angle)
+    c = 1.0 - 2.0 * sh * sh                            # cos(angle)
+    if axis == 0:
+        qx, qy, qz, qw = quat_multiply(qx, qy, qz, qw, sh, 0.0, 0.0, ch)
+        p1, p2 = c * p1 + s * p2, c * p2 - s * p1
+    elif axis == 1:
+        qx, qy, qz, qw = quat_multiply(qx, qy, qz, qw, 0.0, sh, 0.0, ch)
+        p0, p2 = c * p0 - s * p2, s * p0 + c * p2
+    else:
+        qx, qy, qz, qw = quat_multiply(qx, qy, qz, qw, 0.0, 0.0, sh, ch)
+        p0, p1 = c * p0 + s * p1, c * p1 - s * p0
+    return qx, qy, qz, qw, p0, p1, p2
+
+
+@njit(cache=True, inline='always')
+def _free_drift(state, dt, params, rot):
+    """Free rigid body for dt with world L fixed: T1(dt/2) T2(dt/2) T3(dt) T2(dt/2) T1(dt/2).
+
+    T_i = Pi_i^2 / (2 I_i) is a rotation about principal axis i at rate Pi_i / I_i (exact);
+    the symmetric sequence is second order, conserves L exactly and the energy to O(dt^2).
+    """
+    _state_matrix(state, rot)
+    lx = state[S_MOMENTUM]
+    ly = state[S_MOMENTUM + 1]
+    lz = state[S_MOMENTUM + 2]
+    p0 = rot[0, 0] * lx + rot[1, 0] * ly + rot[2, 0] * lz     # Pi = R^T L
+    p1 = rot[0, 1] * lx + rot[1, 1] * ly + rot[2, 1] * lz
+    p2 = rot[0, 2] * lx + rot[1, 2] * ly + rot[2, 2] * lz
+    qx = state[S_QUAT]
+    qy = state[S_QUAT + 1]
+    qz = state[S_QUAT + 2]
+    qw = state[S_QUAT + 3]
+    i0 = params[P_INV_INERTIA] * dt
+    i1 = params[P_INV_INERTIA + 1] * dt
+    i2 = params[P_INV_INERTIA + 2] * dt
+    qx, qy, qz, qw, p0, p1, p2 = _body_turn(qx, qy, qz, qw, p0, p1, p2, 0, 0.5 * p0 * i0)
+    qx, qy, qz, qw, p0, p1, p2 = _body_turn(qx, qy, qz, qw, p0, p1, p2, 1, 0.5 * p1 * i1)
+    qx, qy, qz, qw, p0, p1, p2 = _body_turn(qx, qy, qz, qw, p0, p1, p2, 2, p2 * i2)
+    qx, qy, qz, qw, p0, p1, p2 = _body_turn(qx, qy, qz, qw, p0, p1, p2, 1, 0.5 * p1 * i1)
+    qx, qy, qz, qw, p0, p1, p2 = _body_turn(qx, qy, qz, qw, p0, p1, p2, 0, 0.5 * p0 * i0)
+    inv = 1.0 / math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    state[S_QUAT] = qx * inv
+    state[S_QUAT + 1] = qy * inv
+    state[S_QUAT + 2] = qz * inv
+    state[S_QUAT + 3] = qw * inv
 
 
 @njit(cache=True, inline='always')
