@@ -5,9 +5,10 @@ listed in :data:`EXPERIMENTS` and the report):
 
 - the grid (§3.2, §3.3): ``builtin:torus`` and ``builtin:cargo`` x flat, mild, storm seas x
   four damping variants (none; PID velocity damping kappa_d = 10; angular 0.001; both);
-- the PID animation (§3.4), the art-directed storm (§3.7), the nose-heavy painting against
-  the default one (§3.6) and the two equilibrium methods (§3.5) against a start 1 m above
-  rest.
+- the PID animation (§3.4, plus a 120 s continuation), the art-directed storm (§3.7), the
+  nose-heavy painting against the default one (§3.6), the two equilibrium methods (§3.5)
+  against a start 1 m above rest, and the cargo ship simulated on its coarse render mesh
+  against its even proxy mesh (§2.6, figs 2.2/2.3).
 
 The thesis starts its cargo ship "too high above the water" in §3.3 (§3.5 says so); the
 grid's cargo runs therefore start :data:`CARGO_DROP` above the calm-water equilibrium
@@ -60,6 +61,7 @@ class Experiment:
     start: str = 'config'   # 'config' | 'above_equilibrium' | 'half_period' | 'damping'
     note: str = ''
     frames_scale: float = 1.0  # run this many times the --frames (longer experiments)
+    render_as_proxy: bool = False  # simulate on builtin:cargo's render mesh (thesis figs 2.2/2.3)
 
 
 def _grid() -> list[Experiment]:
@@ -94,6 +96,15 @@ EXPERIMENTS: tuple[Experiment, ...] = tuple(_grid()) + (
                ('cargo.yaml', 'cargo_nose_heavy.yaml', 'sea_mild.yaml', 'damping_none.yaml'),
                hull='cargo', sea='mild', damping='none',
                note='§3.6: nose-heavy painting, started at its own rest'),
+    Experiment('geometry-proxy', 'geometry',
+               ('cargo.yaml', 'sea_flat.yaml', 'damping_none.yaml'), hull='cargo', sea='flat',
+               damping='none', start='above_equilibrium', overrides={'ship.weights': 'uniform'},
+               note='§2.6, figs 2.2/2.3: the even proxy mesh, uniform mass'),
+    Experiment('geometry-render', 'geometry',
+               ('cargo.yaml', 'sea_flat.yaml', 'damping_none.yaml'), hull='cargo', sea='flat',
+               damping='none', start='above_equilibrium', overrides={'ship.weights': 'uniform'},
+               render_as_proxy=True,
+               note='§2.6, figs 2.2/2.3: simulated on the coarse render mesh itself'),
     Experiment('equilibrium-offset', 'equilibrium',
                ('cargo.yaml', 'sea_flat.yaml', 'damping_none.yaml'), hull='cargo', sea='flat',
                damping='none', start='above_equilibrium',
@@ -126,11 +137,29 @@ def config_dir() -> str:
     raise ShipSimError('the ship_sim config/ directory (torus.yaml, ...) was not found.')
 
 
-def experiment_config(exp: Experiment, substeps: int, extra: Sequence[str] = ()) -> Config:
+RENDER_MESH = 'cargo_render_mesh.ply'
+
+
+def write_render_mesh(out_root: str) -> str:
+    """builtin:cargo's render mesh as a PLY file (to simulate on it, thesis figs 2.2/2.3)."""
+    import trimesh
+
+    from ship_sim.hull import load_hull
+    path = os.path.join(out_root, RENDER_MESH)
+    hull = load_hull(Config({'ship.mesh': 'builtin:cargo'}))
+    trimesh.Trimesh(hull.render_vertices, hull.render_faces, process=False).export(path)
+    return path
+
+
+def experiment_config(exp: Experiment, substeps: int, extra: Sequence[str] = (),
+                      out_root: str = '.') -> Config:
     """The experiment's Config: its params files in order, overrides, then ``extra``."""
     directory = config_dir()
     overrides = dict(exp.overrides)
     overrides['solver.substeps'] = substeps
+    if exp.render_as_proxy:
+        overrides['ship.mesh'] = os.path.abspath(os.path.join(out_root, RENDER_MESH))
+        overrides['ship.render_mesh'] = ''
     return Config.load([os.path.join(directory, f) for f in exp.files], list(extra),
                        overrides=overrides)
 
@@ -174,7 +203,7 @@ def run_experiment(exp: Experiment, out_root: str, frames: int = FRAMES,
     frames = max(1, int(round(frames * exp.frames_scale)))
     out_dir = os.path.join(out_root, exp.name)
     os.makedirs(out_dir, exist_ok=True)
-    config = experiment_config(exp, substeps, extra)
+    config = experiment_config(exp, substeps, extra, out_root)
     config, start_info = _start_pose(exp, config)
     sim = Simulation(config)
     summary_writer = SummaryWriter()
@@ -251,6 +280,8 @@ def run_all(out_root: str, frames: int = FRAMES, substeps: int = SUBSTEPS, jobs:
     if not chosen:
         raise ShipSimError(f"--only {' '.join(only)} matches no experiment.")
     os.makedirs(out_root, exist_ok=True)
+    if any(e.render_as_proxy for e in chosen):
+        write_render_mesh(out_root)
     # longest first (cargo, then storms) so two workers finish together
     chosen.sort(key=lambda e: (e.hull != 'cargo', e.sea != 'storm'))
     jobs_list = [(e, out_root, frames, substeps, tuple(extra), plots) for e in chosen]
@@ -543,6 +574,17 @@ def _c_pid_overshoot_long(runs):
         f'(holds if > 1 m after the lag)')
 
 
+def _c_geometry(runs):
+    render_f = _get(runs, 'geometry-render', 'force_roughness')
+    proxy_f = _get(runs, 'geometry-proxy', 'force_roughness')
+    render_t = _get(runs, 'geometry-render', 'torque_roughness')
+    proxy_t = _get(runs, 'geometry-proxy', 'torque_roughness')
+    return render_f > 2 * proxy_f and render_t > 2 * proxy_t, (
+        f'frame-to-frame roughness of the vertical force: render mesh {render_f:.4f}, proxy '
+        f'{proxy_f:.4f}; of the torque: {render_t:.4f} vs {proxy_t:.4f} (holds if both are '
+        f'> 2x rougher on the render mesh)')
+
+
 def _c_art(runs):
     art_h = _get(runs, 'art-storm', 'heave_rms')
     none_h = _get(runs, 'cargo-storm-none', 'heave_rms')
@@ -586,6 +628,8 @@ def _c_equilibrium_methods(runs):
 
 
 CLAIMS: tuple[Claim, ...] = (
+    Claim('2.6', 'Render-optimised geometry gives a much less smooth hydrostatic force and '
+          'torque than the even proxy mesh (figs 2.2, 2.3).', _c_geometry),
     Claim('3.2.1', 'The undamped torus on flat water bounces indefinitely ...', _c_bounces),
     Claim('3.2.1', '... and eventually rocks side to side / turns towards its side.', _c_rocks),
     Claim('3.2.1', 'PID velocity damping (kd = 10) does not bring the torus to rest within 500 '
@@ -739,6 +783,25 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
         ax.legend(fontsize=8)
         fig.tight_layout()
         path = os.path.join(out_root, 'equilibrium.png')
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        paths.append(path)
+    if {'geometry-proxy', 'geometry-render'} <= done:
+        fig, axes = plt.subplots(2, 2, figsize=(12, 6), sharex=True)
+        for column, name in enumerate(('geometry-render', 'geometry-proxy')):
+            traj = load(name)
+            axes[0, column].plot(traj.time, traj.force[:, 2] / 1e6, lw=1.0)
+            axes[1, column].plot(traj.time, np.linalg.norm(traj.torque, axis=1) / 1e6, lw=1.0,
+                                 color='tab:red')
+            axes[0, column].set_title(name.replace('geometry-', '') + ' geometry')
+            axes[1, column].set_xlabel('time (s)')
+            for ax in axes[:, column]:
+                ax.grid(alpha=0.3)
+        axes[0, 0].set_ylabel('vertical force (MN)')
+        axes[1, 0].set_ylabel('|torque| (MN m)')
+        fig.suptitle('Figs 2.2/2.3: cargo ship on flat water, render mesh vs proxy mesh')
+        fig.tight_layout()
+        path = os.path.join(out_root, 'geometry_force_torque.png')
         fig.savefig(path, dpi=100)
         plt.close(fig)
         paths.append(path)
