@@ -329,6 +329,8 @@ class Simulation:
             raise ParameterError(f"parameter '{frozen[0]}' is read-only while running (it needs "
                                  'a rebuild of the ocean or the hull); restart to change it.')
         self.config = config
+        if {'density', 'gravity', 'hydrostatics.method'} & set(changed):
+            self._equilibrium_pose = None        # ship.start_at_equilibrium: re-solve on reset
         self._configure()
 
     def set_target(self, position=None, velocity=None, yaw=None) -> None:
