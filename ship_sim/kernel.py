@@ -714,7 +714,7 @@ def make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     return np.empty((0, 0))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, out):
     """Pressure force and torque about the COM (world) at the state's pose and time."""
     rot = np.empty((3, 3))
@@ -944,7 +944,7 @@ def sync_angular(state, params, modes, rot):
         state[S_OMEGA + 2] = wz
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_times, key_pos,
                   eta0, rate0, eta1, rate1, out):
     """Advance ``state`` in place by ``modes[M_SUBSTEPS]`` solver steps; fill ``out``.
@@ -954,7 +954,8 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     int64, ``drift_coef``/``kick_coef`` the stage coefficients of one solver step,
     ``key_times`` (K,) / ``key_pos`` (K, 3) the keyframe trajectory, ``eta*``/``rate*`` the
     ocean grids at P_GRID_T0 / P_GRID_T1 (excluding sea level).  ``out`` gets the hydrostatic
-    force and torque about the COM (world) at the end state.
+    force and torque about the COM (world) at the end state.  Releases the GIL (several
+    simulations can run in threads).
     """
     rot = np.empty((3, 3))
     acc = np.empty(7)
