@@ -161,3 +161,33 @@ def test_merging_the_approximate_momentum_drift_would_lose_the_order():
         finals[n] = sim.step(5).rotation_matrix()
     errors = [np.abs(finals[n] - finals[64]).max() for n in (4, 8)]
     assert abs(math.log2(errors[0] / errors[1]) - 2.0) < 0.2
+
+
+def test_orders_hold_in_a_moving_sea():
+    """The wave time advances with every drift (also backwards in the negative sub-step).
+
+    A submerged box inside one ocean cell (the bilinear surface is smooth there; crossing
+    cell lines would add kinks) driven by a JONSWAP sea for 0.8 s: leapfrog 2, composition4
+    4 against composition6 with small steps.  Freezing the wave time during a step would
+    measure 1.
+    """
+    config = Config({'ship.mesh': 'builtin:box', 'ship.box_size': [4.0, 2.0, 1.0],
+                     'ship.mass': 1020.0 * 8.0 * 0.999, 'ocean.spectrum': 'jonswap',
+                     'ocean.significant_wave_height': 1.5, 'ocean.peak_period': 8.0,
+                     'ocean.grid_size': 16, 'ocean.patch_size': 200.0,
+                     'ship.initial_position': [6.25, 6.25, -4.0],
+                     'ship.initial_orientation': [0.1, 0.05, 0.3], 'solver.frame_rate': 5.0})
+    hull = load_hull(config)
+
+    def final(method: str, substeps: int) -> np.ndarray:
+        sim = Simulation(config.replace({'solver.method': method, 'solver.substeps': substeps}),
+                         hull=hull)
+        state = sim.step(4)
+        return np.concatenate([state.position, state.velocity, state.rotation_matrix().ravel()])
+
+    reference = final('composition6', 16)
+    for method, order, counts in (('leapfrog', 2, [4, 8, 16]), ('composition4', 4, [1, 2, 4])):
+        errors = [np.abs(final(method, n) - reference).max() for n in counts]
+        assert errors[-1] > 1e-12
+        measured = _orders(errors)
+        assert np.all(np.abs(measured - order) < 0.15), (method, errors, measured)
