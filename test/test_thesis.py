@@ -9,13 +9,18 @@ import pytest
 from ship_sim import thesis
 
 
+def _thesis(out, *extra):
+    return subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'thesis', '--out', str(out), '--frames', '6',
+         '--substeps', '4', '--jobs', '2', *extra], capture_output=True, text=True,
+        timeout=600)
+
+
 @pytest.fixture(scope='module')
 def tiny_run(tmp_path_factory):
+    """Every experiment, 6 frames of 4 sub-steps, without the PNGs (plotted below)."""
     out = tmp_path_factory.mktemp('thesis')
-    result = subprocess.run(
-        [sys.executable, '-m', 'ship_sim.cli', 'thesis', '--out', str(out), '--frames', '6',
-         '--substeps', '4', '--jobs', '2'], capture_output=True, text=True, timeout=600)
-    return out, result
+    return out, _thesis(out, '--no-plots')
 
 
 def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
@@ -35,7 +40,7 @@ def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
         summary = json.loads((out / row['name'] / 'summary.json').read_text())
         assert summary['frames'] == frames
         assert (out / row['name'] / 'trajectory.csv').read_text().count('\n') == frames + 1
-        assert (out / row['name'] / 'motion.png').stat().st_size > 1000
+        assert not (out / row['name'] / 'motion.png').exists()   # --no-plots
     markdown = (out / 'results.md').read_text()
     assert all(f'| {name} |' in markdown for name in names)
 
@@ -47,7 +52,19 @@ def test_report_sets_every_claim_beside_numbers_and_a_verdict(tiny_run):
         line = next(line for line in report.splitlines() if claim.text in line)
         assert line.rstrip().endswith(('| holds |', '| **does not hold** |',
                                        '| not measured |'))
-    assert (out / 'torus_damping.png').exists() and (out / 'equilibrium.png').exists()
+
+
+def test_plots_and_comparison_figures(tmp_path):
+    result = _thesis(tmp_path, '--only', 'torus-flat', 'equilibrium')
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert '[ 7/7]' in result.stdout
+    for name in ('torus-flat-none', 'equilibrium-damping'):
+        for png in ('motion.png', 'forces.png', 'track.png'):
+            assert (tmp_path / name / png).stat().st_size > 1000
+    assert (tmp_path / 'torus_damping.png').exists() and (tmp_path / 'equilibrium.png').exists()
+    report = (tmp_path / 'report.md').read_text()
+    assert '![equilibrium.png](equilibrium.png)' in report
+    assert 'not measured' in report   # the runs left out are reported as such
 
 
 def _rows(**overrides):
