@@ -574,6 +574,37 @@ def _c_pid_overshoot_long(runs):
         f'(holds if > 1 m after the lag)')
 
 
+def _c_storm_angular_stays(runs):
+    angular = _get(runs, 'torus-storm-angular', 'drift')
+    none = _get(runs, 'torus-storm-none', 'drift')
+    return angular < none, (f'torus drift on storm waves {angular:.2f} m with angular damping '
+                            f'vs {none:.2f} m without (holds if less)')
+
+
+def _c_cargo_mild_like_flat(runs):
+    heave_m = _get(runs, 'cargo-mild-none', 'heave_amplitude')
+    heave_f = _get(runs, 'cargo-flat-none', 'heave_amplitude')
+    roll_m = _get(runs, 'cargo-mild-none', 'roll_rms')
+    roll_f = _get(runs, 'cargo-flat-none', 'roll_rms')
+    close = abs(heave_m - heave_f) < 0.1 * heave_f
+    return close and roll_m > max(0.01, 2 * roll_f), (
+        f'heave amplitude {heave_m:.3f} m mild vs {heave_f:.3f} m flat; roll rms {roll_m:.3f} '
+        f'vs {roll_f:.4f} deg (holds if the heave is within 10 % and the roll appears: > 0.01 '
+        f'deg and 2x flat)')
+
+
+def _c_rest_on_waves(runs):
+    rock_w = (_get(runs, 'cargo-mild-default-painting', 'roll_rms')
+              + _get(runs, 'cargo-mild-default-painting', 'pitch_rms'))
+    rock_f = (_get(runs, 'equilibrium-damping', 'roll_rms')
+              + _get(runs, 'equilibrium-damping', 'pitch_rms'))
+    drift_w = _get(runs, 'cargo-mild-default-painting', 'drift')
+    drift_f = _get(runs, 'equilibrium-damping', 'drift')
+    return rock_w > 3 * rock_f and drift_w > 3 * drift_f, (
+        f'started at rest: roll + pitch rms {rock_w:.3f} deg on mild waves vs {rock_f:.4f} deg '
+        f'on flat water, drift {drift_w:.3f} vs {drift_f:.4f} m (holds if both > 3x)')
+
+
 def _c_geometry(runs):
     render_f = _get(runs, 'geometry-render', 'force_roughness')
     proxy_f = _get(runs, 'geometry-proxy', 'force_roughness')
@@ -649,12 +680,16 @@ CLAIMS: tuple[Claim, ...] = (
     Claim('3.2.3', "The PID slows the torus' movement on storm waves.", _c_storm_pid_slower),
     Claim('3.2.3', 'Angular damping keeps the torus from flipping on storm waves.',
           _c_storm_angular_no_flip),
+    Claim('3.2.3', 'With angular damping the torus moves along the storm sea much less.',
+          _c_storm_angular_stays),
     Claim('3.3.1', 'The undamped cargo ship on flat water rocks while it bobs, never leaving '
           'the water.', _c_cargo_flat_rocks),
     Claim('3.3.1-2', 'PID kd = 10 makes no noticeable difference to a 12,000 t ship.',
           _c_cargo_pid_no_change),
     Claim('3.3.1', "Angular damping prevents the cargo ship's rocking almost entirely while "
           'it still bobs.', _c_cargo_angular_stops_rocking),
+    Claim('3.3.2', 'On mild waves the undamped cargo ship moves as on flat water, plus a '
+          'small side-to-side roll.', _c_cargo_mild_like_flat),
     Claim('3.3.3', 'On storm waves the undamped cargo ship lists at moments but stays upright.',
           _c_cargo_storm_upright),
     Claim('3.3.3', 'With the PID the cargo ship bobs less but rocks more on storm waves.',
@@ -672,6 +707,8 @@ CLAIMS: tuple[Claim, ...] = (
           _c_equilibrium),
     Claim('3.5', 'Both equilibrium methods find the calm-water rest height.',
           _c_equilibrium_methods),
+    Claim('3.5', 'Started at rest on mild waves the ship still rolls, pitches and slides '
+          '(fig 3.12), unlike at rest on flat water.', _c_rest_on_waves),
 )
 
 
