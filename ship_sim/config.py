@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import fnmatch
 import math
+import re
 from typing import Any, Callable, Iterable, Iterator, Mapping, Optional, Sequence
 
 import yaml
@@ -380,6 +381,19 @@ def _match_tokens(pattern: Sequence[str], tokens: Sequence[str]) -> bool:
     return fnmatch.fnmatchcase(tokens[0], head) and _match_tokens(rest, tokens[1:])
 
 
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading exponent floats without a dot or sign as numbers.
+
+    PyYAML follows YAML 1.1, where ``1e5`` and ``1.0e7`` are strings; YAML 1.2 and the ROS 2
+    parameter parser read them as doubles, so ``fetch: 1e5`` means the same here as in ROS.
+    """
+
+
+_Loader.add_implicit_resolver(
+    'tag:yaml.org,2002:float',
+    re.compile(r'^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$'), list('-+0123456789'))
+
+
 def read_params_file(path: str, node_fqn: str = '/ship_sim') -> dict[str, Any]:
     """Read a ROS 2 parameters YAML file and return the dotted values meant for ``node_fqn``.
 
@@ -388,7 +402,7 @@ def read_params_file(path: str, node_fqn: str = '/ship_sim') -> dict[str, Any]:
     """
     try:
         with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
+            document = yaml.load(stream, Loader=_Loader)
     except FileNotFoundError:
         raise ParameterError(f"params file '{path}' does not exist.") from None
     except OSError as error:
@@ -425,7 +439,7 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     if not sep or not key:
         raise ParameterError(f"--set expects KEY=VALUE, got '{text}'.")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else ''
+        value = yaml.load(raw, Loader=_Loader) if raw.strip() else ''
     except yaml.YAMLError:
         raise ParameterError(f"--set {key}: value '{raw}' is not valid YAML.") from None
     return key, value
