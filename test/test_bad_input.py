@@ -111,7 +111,7 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
 
 def test_absurd_scales_get_one_sentence(tmp_path, capsys):
     mesh = _obj(tmp_path / 'cube.obj', CUBE_V, CUBE_F)
-    for scale in ('1.0e7', '0.0', '-1.0', '1.0e-300'):
+    for scale in ('1.0e7', '1e7', '0.0', '-1.0', '1.0e-300'):
         code, err = _main(capsys, tmp_path, f'ship.mesh={mesh}', 'ship.mass=500.0',
                           f'ship.scale={scale}')
         assert code == 2, (scale, err)
@@ -192,6 +192,18 @@ def test_bad_parameters_exit_2_with_one_line(tmp_path, capsys):
         assert lines[0].startswith('ship-sim ocean: error: ') and words in lines[0], (
             args, lines[0])
         assert lines[0].endswith('.') and out == ''
+
+
+def test_exponent_floats_are_numbers_as_in_ros(tmp_path, capsys):
+    """PyYAML (YAML 1.1) reads ``1e5`` as a string; ROS 2 and YAML 1.2 read a double."""
+    params = tmp_path / 'fetch.yaml'
+    params.write_text('/**:\n  ros__parameters:\n    ocean:\n      fetch: 1e5\n'
+                      '      grid_size: 1.6e1\n')
+    config = Config.load([str(params)], ['density=1.02E3'])
+    assert config['ocean.fetch'] == 1e5 and config['ocean.grid_size'] == 16
+    assert config['density'] == 1020.0
+    code = cli.main(['ocean', '--json', '--params-file', str(params), '--set', 'gravity=9.8e0'])
+    assert code == 0, capsys.readouterr().err
 
 
 # ------------------------------------------------------------------------------ node
