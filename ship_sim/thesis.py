@@ -784,6 +784,9 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
 
     paths = []
     for hull in HULLS:
+        if not any(name.startswith(f'{hull}-') and name.split('-')[1] in SEAS
+                   for name in done):
+            continue
         fig, axes = plt.subplots(2, 3, figsize=(13, 6), sharex=True)
         for column, sea in enumerate(SEAS):
             for damping in DAMPINGS:
@@ -867,6 +870,20 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
             shutil.copyfile(source, path)
             paths.append(path)
     return paths
+
+
+def publish(result: dict[str, Any], target: str) -> list[str]:
+    """Copy the tables, the report and the comparison figures (not the run directories) to
+    ``target`` (``docs/thesis`` in the repository)."""
+    import shutil
+    os.makedirs(target, exist_ok=True)
+    copied = []
+    for path in [result['results_csv'], result['results_md'], result['report'],
+                 *result['figures']]:
+        destination = os.path.join(target, os.path.basename(path))
+        shutil.copyfile(path, destination)
+        copied.append(destination)
+    return copied
 
 
 def write_json(rows: list[dict[str, Any]], out_root: str) -> str:

@@ -55,7 +55,8 @@ def test_report_sets_every_claim_beside_numbers_and_a_verdict(tiny_run):
 
 
 def test_plots_and_comparison_figures(tmp_path):
-    result = _thesis(tmp_path, '--only', 'torus-flat', 'equilibrium')
+    result = _thesis(tmp_path, '--only', 'torus-flat', 'equilibrium', '--publish',
+                     tmp_path / 'docs')
     assert result.returncode == 0, result.stdout + result.stderr
     assert '[ 7/7]' in result.stdout
     for name in ('torus-flat-none', 'equilibrium-damping'):
@@ -65,6 +66,10 @@ def test_plots_and_comparison_figures(tmp_path):
     report = (tmp_path / 'report.md').read_text()
     assert '![equilibrium.png](equilibrium.png)' in report
     assert 'not measured' in report   # the runs left out are reported as such
+    assert not (tmp_path / 'cargo_damping.png').exists()   # no cargo grid run here
+    published = sorted(p.name for p in (tmp_path / 'docs').iterdir())
+    assert published == ['equilibrium.png', 'report.md', 'results.csv', 'results.md',
+                         'torus_damping.png']
 
 
 def _rows(**overrides):

@@ -27,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='Run only experiments whose name contains one of these '
                              '(e.g. torus-flat pid-animation).')
     parser.add_argument('--no-plots', action='store_true', help='Skip the PNG plots.')
+    parser.add_argument('--publish', default='', metavar='DIR',
+                        help='Also copy results.csv/.md, report.md and the comparison figures '
+                             'to DIR (the repository keeps them in docs/thesis).')
     parser.add_argument('--quiet', action='store_true', help='No progress lines.')
 
 
@@ -51,6 +54,8 @@ def run(args: argparse.Namespace, config: Config) -> int:
                 if not args.only or any(o in e.name for o in args.only))
     result = thesis.reproduce(args.out, args.frames, args.substeps, args.jobs, args.only,
                               args.assignments, not args.no_plots, progress)
+    if args.publish:
+        thesis.publish(result, args.publish)
     verdicts = [v for _, v, _ in result['claims']]
     print(f"{result['report']}: {verdicts.count(True)} claims hold, {verdicts.count(False)} "
           f'do not, {verdicts.count(None)} not measured '
