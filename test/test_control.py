@@ -126,12 +126,18 @@ def test_integral_anti_windup(box):
     assert seen[-1] == pytest.approx(limit)
 
 
-@pytest.mark.parametrize('rotation', ['momentum', 'thesis'])
-def test_heading_pid_turns_the_ship(box, rotation):
+# (kp, ki, kd) per unit yaw inertia: (s + 1)^2 without, (s + 1)^3 with the integral term
+@pytest.mark.parametrize('rotation, gains', [('momentum', (1.0, 0.0, 2.0)),
+                                             ('thesis', (1.0, 0.0, 2.0)),
+                                             ('momentum', (3.0, 1.0, 3.0)),
+                                             ('thesis', (3.0, 1.0, 3.0))])
+def test_heading_pid_turns_the_ship(box, rotation, gains):
+    kp, ki, kd = gains
     sim = _sim(box, **{'solver.rotation': rotation, 'pid.heading.enabled': True,
-                       'pid.mass_normalized': True, 'pid.heading.kp': 1.0,
-                       'pid.heading.kd': 2.0, 'pid.heading.target': 1.0})
-    state = sim.step(150)                                    # 15 s, critically damped
+                       'pid.mass_normalized': True, 'pid.heading.kp': kp,
+                       'pid.heading.ki': ki, 'pid.heading.kd': kd,
+                       'pid.heading.target': 1.0})
+    state = sim.step(150)                                    # 15 s
     assert control.yaw_of(state.orientation) == pytest.approx(1.0, abs=2e-3)
     roll, pitch = state.rotation_matrix()[2, 1], state.rotation_matrix()[2, 0]
     assert abs(roll) < 1e-6 and abs(pitch) < 1e-6
