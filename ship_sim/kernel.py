@@ -15,7 +15,7 @@ drift ``dt``
     momentum L frozen, integrated by the symmetric splitting of its kinetic energy over the
     principal axes (Dullweber, Leimkuhler, McLachlan 1997: rotations about body axes 1, 2, 3,
     2, 1), which conserves L exactly and the energy to O(dt^2) without drift.  The
-    quaternion is renormalised after every rotation, so R stays orthonormal.
+    quaternion is renormalised after every drift, so R stays orthonormal.
 kick ``dt``
     forces and torque at the frozen pose and time (2.19 + per-centroid gravity + PID position
     and integral terms + heading torque), ``v += F dt / M`` (2.9) and ``omega += I_w^-1 tau
@@ -32,8 +32,14 @@ the Simulation converts orientations to and from the model-axes body frame.
 
 Hydrostatic methods: ``centroid`` (thesis 2.19) and ``clipped`` (waterline clipping, exact
 per-piece moments ``int x d dA = A/12 (sum x_i d_i + 9 x_c d_c)``), both accumulated in the
-body frame and rotated once per evaluation.  Triangles entirely above ``zmax`` (a bound on the
-ocean height over the frame) are skipped without sampling the ocean.
+body frame and rotated once per evaluation.
+
+Speed: the ocean is sampled with the per-evaluation Hermite basis (:func:`hermite_basis`);
+the grid nodes under the hull (the frame's *window*) are time-interpolated once per
+evaluation and bound the surface there; the triangle table is sorted by height along the
+model z axis, so a binary search (:func:`active_rows`, tilt-safe) drops the rows that cannot
+be wet, and the remaining dry ones are skipped before sampling.  Controller and damping work
+is switched by per-frame flags.  Nothing here allocates inside the sub-step loop.
 """
 from __future__ import annotations
 
