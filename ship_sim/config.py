@@ -335,6 +335,19 @@ def _check_grid(values: Mapping[str, Any]) -> Optional[str]:
 
 
 @consistency_check
+def _check_box(values: Mapping[str, Any]) -> Optional[str]:
+    # a needle or a sheet has no 3-D hull to float, and its even triangulation would need
+    # billions of triangles (a 1e20 x 1 x 1 box asked for 1.4 TiB)
+    if values['ship.mesh'] != 'builtin:box':
+        return None
+    sides = values['ship.box_size']
+    if max(sides) > 1.0e5 or max(sides) > 1.0e3 * min(sides):
+        return ("parameter 'ship.box_size' expects sides of at most 1e5 m within a factor "
+                f"1000 of each other, got [{', '.join(_fmt(s) for s in sides)}].")
+    return None
+
+
+@consistency_check
 def _check_ochi(values: Mapping[str, Any]) -> Optional[str]:
     ochi = values['ocean.ochi_parameters']
     if len(ochi) not in (0, 6):
