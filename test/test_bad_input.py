@@ -129,6 +129,11 @@ def test_absurd_scales_get_one_sentence(tmp_path, capsys):
     code, err = _main(capsys, tmp_path, f'ship.mesh={mesh}')
     assert code == 2
     _one_sentence(err, 'ship.mass')
+    # a needle of a box used to ask box_mesh for 1.4 TiB (MemoryError traceback)
+    for sides in ('[1.0e20, 1.0, 1.0]', '[1.0e300, 1.0, 1.0]', '[2.0e5, 2.0e5, 2.0e5]'):
+        code, err = _main(capsys, tmp_path, 'ship.mesh=builtin:box', f'ship.box_size={sides}')
+        assert code == 2, (sides, err)
+        _one_sentence(err, 'ship.box_size')
 
 
 # ------------------------------------------------------------------------------ weights
