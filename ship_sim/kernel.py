@@ -416,8 +416,8 @@ def _surface(win, use, j0, i0, nxm1, nym1, eta0, rate0, eta1, rate1, inv_cell,
     u = x * inv_cell - j0
     v = y * inv_cell - i0
     if use & (u >= 0.0) & (v >= 0.0) & (u < nxm1) & (v < nym1):
-        j = np.uint64(u)
-        i = np.uint64(v)
+        j = np.uint64(np.int64(u))        # u >= 0 here: plain truncation
+        i = np.uint64(np.int64(v))
         ax = u - np.float64(j)
         ay = v - np.float64(i)
         one = np.uint64(1)
@@ -545,8 +545,8 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
                 continue
             u = (px + r00 * rx + r01 * ry + r02 * rz) * inv_cell - j0
             v = (py + r10 * rx + r11 * ry + r12 * rz) * inv_cell - i0
-            j = np.uint64(u)
-            i = np.uint64(v)
+            j = np.uint64(np.int64(u))        # u >= 0 here: plain truncation
+            i = np.uint64(np.int64(v))
             ax = u - np.float64(j)
             ay = v - np.float64(i)
             d = sea - z + ((1.0 - ay) * ((1.0 - ax) * win[i, j] + ax * win[i, j + one])
