@@ -377,10 +377,17 @@ def _csv_value(value: Any) -> Any:
 
 
 def _settings_line(rows: list[dict[str, Any]]) -> str:
-    frames = sorted({r.get('frames_simulated') for r in rows if r.get('frames_simulated')})
-    substeps = sorted({r.get('substeps') for r in rows if r.get('substeps')})
-    return (f'Frames per run: {", ".join(map(str, frames)) or "?"} at 20 fps; solver '
-            f'sub-steps per frame: {", ".join(map(str, substeps)) or "?"}.')
+    from collections import Counter
+    frames = Counter(int(r['frames_simulated']) for r in rows if r.get('frames_simulated'))
+    substeps = sorted({int(r['substeps']) for r in rows if r.get('substeps')})
+    if not frames:
+        return 'No run finished.'
+    common = frames.most_common(1)[0][0]
+    others = [f"{r['name']}: {int(r['frames_simulated'])}" for r in rows
+              if r.get('frames_simulated') and int(r['frames_simulated']) != common]
+    extra = f" ({', '.join(others)})" if others else ''
+    return (f'Frames per run: {common}{extra} at 20 fps; solver sub-steps per frame: '
+            f'{", ".join(map(str, substeps))}.')
 
 
 # --- claims ----------------------------------------------------------------------------------
