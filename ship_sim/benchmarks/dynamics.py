@@ -6,7 +6,8 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
 
 - CPU time per frame of :meth:`Simulation.step` (one core: process CPU time; the kernel and
   scipy's FFT are single-threaded here), split into the ocean's ``height_and_rate`` (one per
-  frame) and the rest (the compiled kernel + Python glue);
+  frame) and the rest (the compiled kernel + Python glue); the run is timed in chunks and the
+  least disturbed chunk is reported (other processes share the machine);
 - the real-time factor (simulated seconds per CPU second) of the whole step and of the kernel
   alone, and triangle evaluations per second (triangles x force evaluations of a frame; the
   rows the kernel proves dry are counted too, since resolving them is part of the work);
@@ -37,6 +38,8 @@ THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'c
           'damping.linear': 0.0}
 HULLS = ('builtin:torus', 'builtin:cargo')
 TARGETS = {'builtin:torus': 20.0, 'builtin:cargo': 1.0}
+#: The timed run is split into this many chunks; the fastest one is reported.
+CHUNKS = 4
 SPEEDUP_TARGET = 30.0
 
 
@@ -141,11 +144,14 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     sim = Simulation(cfg, hull=hull)
     setup = _cpu() - started
     sim.step(1)                                    # compile / load the numba cache
-    total, ocean = _timed_frames(sim, frames)
+    # CHUNKS consecutive chunks of the run; the least disturbed one (the machine is shared)
+    chunk = max(1, frames // CHUNKS)
+    total, ocean = min((_timed_frames(sim, chunk) for _ in range(CHUNKS)),
+                       key=lambda timing: timing[0])
     kernel = total - ocean
     evaluations = (cfg['solver.substeps'] * integrators.force_evaluations_per_step(
-        cfg['solver.method']) + 1) * len(hull.faces) * frames
-    sim_seconds = frames / sim.frame_rate
+        cfg['solver.method']) + 1) * len(hull.faces) * chunk
+    sim_seconds = chunk / sim.frame_rate
 
     # the kernel and the numpy step in the same ('thesis') rotation mode, same start
     thesis = Simulation(cfg.replace({'solver.rotation': 'thesis'}), hull=hull)
@@ -158,13 +164,16 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
                start.time)
     baseline = NumpyStep(thesis)
     state = initial
-    begin = _cpu()
+    times = []
     for _ in range(numpy_steps):
+        begin = _cpu()
         state = baseline.step(state, grids, t0, t1)
-    numpy_per_frame = (_cpu() - begin) / numpy_steps * cfg['solver.substeps']
-    thesis_frames = max(4, frames // 2)
-    thesis_total, thesis_ocean = _timed_frames(thesis, thesis_frames)
-    thesis_per_frame = (thesis_total - thesis_ocean) / thesis_frames
+        times.append(_cpu() - begin)
+    numpy_per_frame = min(times) * cfg['solver.substeps']
+    thesis_frames = max(2, chunk)
+    thesis_per_frame = min((total - ocean) / thesis_frames
+                           for total, ocean in (_timed_frames(thesis, thesis_frames)
+                                                for _ in range(2)))
     # same step, same h: a frame of numpy_steps solver steps in the kernel vs numpy
     short = Simulation(thesis.config.replace({'solver.substeps': numpy_steps}), hull=hull)
     short.restore(snapshot)
@@ -176,8 +185,8 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     agreement = float(np.abs(kernel_state.position - state[0]).max())
     return {
         'mesh': mesh, 'triangles': len(hull.faces), 'frames': frames, 'setup_s': setup,
-        'step_ms': 1e3 * total / frames, 'ocean_ms': 1e3 * ocean / frames,
-        'kernel_ms': 1e3 * kernel / frames, 'rtf': sim_seconds / total,
+        'step_ms': 1e3 * total / chunk, 'ocean_ms': 1e3 * ocean / chunk,
+        'kernel_ms': 1e3 * kernel / chunk, 'rtf': sim_seconds / total,
         'rtf_kernel': sim_seconds / kernel, 'tri_per_s': evaluations / kernel,
         'numpy_ms': 1e3 * numpy_per_frame, 'thesis_kernel_ms': 1e3 * thesis_per_frame,
         'speedup': numpy_per_frame / thesis_per_frame, 'agreement_m': agreement,
@@ -194,7 +203,8 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     first = rows[0]
     print('thesis settings: 20 fps x 100 solver steps, composition4 (5 force evaluations '
           f"per step), Ochi H_s 0.54 m on a {first['grid']}^2 grid, centroid rule, rotation "
-          f"'{first['rotation']}'; one core (process CPU time), start at equilibrium")
+          f"'{first['rotation']}'; one core (process CPU time; best of {CHUNKS} chunks), start at "
+          'equilibrium')
     header = (f"{'hull':<15}{'tris':>7}{'frames':>7}{'step ms':>9}{'ocean ms':>9}"
               f"{'kernel ms':>10}{'RT x':>7}{'RT x kern':>10}{'tri-evals/s':>13}"
               f"{'numpy ms':>10}{'speed-up':>9}")
