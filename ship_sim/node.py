@@ -509,9 +509,12 @@ class ShipSimNode(Node):
     def _on_instability(self, problem: str) -> None:
         """Never publish a bad state: reset, pause or hold per ``on_instability``."""
         action = self.config['on_instability']
+        # 'reset' can meet the same blow-up again every few frames: log it once per period
+        self.instabilities = getattr(self, 'instabilities', 0) + 1
         self.get_logger().error(
             f'simulation unstable after t = {self._last_good_state.time:.3f} s: {problem} '
-            f"(on_instability = '{action}'); that state was not published.")
+            f"(on_instability = '{action}', {self.instabilities} so far); that state was not "
+            'published.', throttle_duration_sec=WARN_PERIOD)
         if action == 'reset':
             self._reset()
         elif action == 'pause':  # at the last good state; ~/set_paused false retries
