@@ -178,7 +178,7 @@ def _spin(executor, predicate, timeout=60.0):
 
 
 @pytest.mark.parametrize('action', ['pause', 'hold', 'reset'])
-def test_node_never_publishes_a_blown_up_state(ros_context, action):
+def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
     node = _blow_up_node(ros_context, action)
     listener = rclpy.create_node('guard_listener', context=ros_context)
     poses = []
@@ -190,8 +190,9 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action):
     executor.add_node(node)
     executor.add_node(listener)
     try:
-        if action == 'reset':   # stamps go back to 0 after the blow-up
-            assert _spin(executor, lambda: any(b[0] < a[0] for a, b in zip(poses, poses[1:])))
+        if action == 'reset':   # stamps go back to 0 after each blow-up, again and again
+            assert _spin(executor, lambda: getattr(node, 'instabilities', 0) >= 3)
+            assert any(b[0] < a[0] for a, b in zip(poses, poses[1:]))
         elif action == 'pause':
             assert _spin(executor, lambda: node.paused)
         else:
@@ -214,6 +215,9 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action):
             executor.remove_node(item)
             item.destroy_node()
         executor.shutdown()
+    logged = [line for line in capfd.readouterr().err.splitlines()
+              if f"on_instability = '{action}'" in line]
+    assert len(logged) == 1, logged        # once, even when 'reset' meets it again and again
 
 
 def test_node_refuses_a_poisoned_snapshot_without_publishing_it(ros_context):
