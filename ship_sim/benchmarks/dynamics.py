@@ -183,7 +183,14 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     for _ in range(numpy_steps):
         state = same.step(state, grids, t0, t1)
     agreement = float(np.abs(kernel_state.position - state[0]).max())
+    # the same run with waterline clipping (hydrostatics.method = clipped)
+    clipped = Simulation(cfg.replace({'hydrostatics.method': 'clipped'}), hull=hull)
+    clipped.step(1)
+    clipped_frames = max(2, chunk // 2)
+    clipped_total, clipped_ocean = _timed_frames(clipped, clipped_frames)
+    clipped_ms = 1e3 * (clipped_total - clipped_ocean) / clipped_frames
     return {
+        'clipped_ms': clipped_ms,
         'mesh': mesh, 'triangles': len(hull.faces), 'frames': frames, 'setup_s': setup,
         'step_ms': 1e3 * total / chunk, 'ocean_ms': 1e3 * ocean / chunk,
         'kernel_ms': 1e3 * kernel / chunk, 'rtf': sim_seconds / total,
@@ -215,7 +222,9 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
               f"{row['rtf']:>7.2f}{row['rtf_kernel']:>10.2f}{row['tri_per_s']:>13.3e}"
               f"{row['numpy_ms']:>10.0f}{row['speedup']:>8.0f}x")
     print('(numpy ms and speed-up: both in rotation mode thesis, kernel '
-          + ', '.join(f"{r['thesis_kernel_ms']:.2f}" for r in rows) + ' ms per frame)')
+          + ', '.join(f"{r['thesis_kernel_ms']:.2f}" for r in rows) + ' ms per frame; '
+          'kernel with hydrostatics.method clipped: '
+          + ', '.join(f"{r['clipped_ms']:.2f}" for r in rows) + ' ms per frame)')
     for row in rows:
         target = TARGETS[row['mesh']]
         print(f"{row['mesh']}: real time x{row['rtf']:.2f} whole step "
