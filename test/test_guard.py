@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+import rclpy.parameter
 
 from ship_sim import guard, kernel
 from ship_sim.config import Config
@@ -218,6 +219,27 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
     logged = [line for line in capfd.readouterr().err.splitlines()
               if f"on_instability = '{action}'" in line]
     assert len(logged) == 1, logged        # once, even when 'reset' meets it again and again
+
+
+def test_a_live_parameter_change_that_blows_up_is_caught(ros_context):
+    """The light torus is fine at 20 sub-steps; ``solver.substeps: 1`` set live blows it up."""
+    config = Config(dict(CHEAP, **NODE_FAST, **{'ship.mass': 1.0, 'on_instability': 'pause'}))
+    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    try:
+        assert _spin(executor, lambda: node.simulation.state.frame >= 100)
+        assert not node.paused
+        assert node.set_parameters([rclpy.parameter.Parameter('solver.substeps', value=1)]
+                                   )[0].successful
+        assert _spin(executor, lambda: node.paused, 120.0)
+        held = node.simulation.state
+        assert guard.check(held, node.simulation._limits) is None    # the last good frame
+        assert np.all(np.isfinite(held.position))
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        executor.shutdown()
 
 
 def test_node_refuses_a_poisoned_snapshot_without_publishing_it(ros_context):
