@@ -16,6 +16,7 @@ and the ROS infrastructure topics ``/rosout`` and ``/parameter_events``.
 from __future__ import annotations
 
 import importlib
+import signal
 import time
 from typing import Any, Callable, Optional, Sequence
 
@@ -145,11 +146,18 @@ def record(path: str, topics: Sequence[str] = (), duration: float = 0.0,
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.parameter import Parameter
+    from rclpy.signals import SignalHandlerOptions
     if duration < 0:
         raise ShipSimError(f'--duration expects seconds >= 0, got {duration:g}.')
     bag = BagFile(path)
     context = rclpy.context.Context()
-    rclpy.init(args=args, context=context)
+    # Our own SIGINT/SIGTERM handling: stop spinning, then close the bag (metadata.yaml is
+    # written on close).  Explicit handlers also work where a shell started us with SIGINT
+    # ignored (a background job).
+    stop = []
+    previous = {sig: signal.signal(sig, lambda *_: stop.append(True))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         node = rclpy.create_node(node_name, context=context, parameter_overrides=[
@@ -160,7 +168,7 @@ def record(path: str, topics: Sequence[str] = (), duration: float = 0.0,
         recorder.discover()
         end = time.monotonic() + duration if duration > 0 else None
         try:
-            while context.ok() and (end is None or time.monotonic() < end):
+            while not stop and context.ok() and (end is None or time.monotonic() < end):
                 executor.spin_once(timeout_sec=0.05)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
@@ -170,3 +178,5 @@ def record(path: str, topics: Sequence[str] = (), duration: float = 0.0,
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown(context=context)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

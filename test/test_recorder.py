@@ -102,6 +102,29 @@ def test_record_a_live_node_and_read_it_back_twice(live_node, tmp_path):
     assert qos['/pose']['reliability'] == 'reliable'
 
 
+def test_ctrl_c_closes_a_complete_bag(live_node, tmp_path):
+    bag = tmp_path / 'bag'
+    process = subprocess.Popen(
+        [sys.executable, '-m', 'ship_sim.cli', 'record', 'pose', '--out', str(bag)],
+        cwd=ROOT, env=live_node, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not list(bag.glob('*.mcap')):
+            time.sleep(0.2)
+        time.sleep(3.0)
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 0, err
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    (topic,) = metadata['topics_with_message_count']
+    assert topic['topic_metadata']['name'] == '/pose' and topic['message_count'] > 10
+    assert f"/pose: {topic['message_count']}" in out
+
+
 def test_record_refuses_an_existing_bag_directory(tmp_path):
     pytest.importorskip('rclpy')
     result = subprocess.run(
