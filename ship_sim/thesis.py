@@ -869,6 +869,9 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
         fig.savefig(path, dpi=100)
         plt.close(fig)
         paths.append(path)
+    for name in ('torus-storm-none', 'cargo-storm-none'):
+        if name in done:
+            paths.append(_render_largest_tilt(out_root, name))
     import shutil
     for name in ('pid-animation', 'pid-animation-long'):
         source = os.path.join(out_root, name, 'track.png')
@@ -891,6 +894,24 @@ def publish(result: dict[str, Any], target: str) -> list[str]:
         shutil.copyfile(path, destination)
         copied.append(destination)
     return copied
+
+
+def _render_largest_tilt(out_root: str, name: str) -> str:
+    """A preview frame (ship_sim.render) of the run's most tilted moment."""
+    import imageio.v3 as iio
+
+    from ship_sim.analysis import load_run, tilt_angles
+    from ship_sim.render import Renderer
+    run_dir = os.path.join(out_root, name)
+    trajectory, config, hull = load_run(run_dir)
+    frame = int(np.argmax(tilt_angles(trajectory.orientation)))
+    renderer = Renderer(trajectory, config, hull, 'chase')
+    try:
+        path = os.path.join(out_root, f"{name.replace('-', '_')}_frame.png")
+        iio.imwrite(path, renderer.frame(frame))
+    finally:
+        renderer.close()
+    return path
 
 
 def write_json(rows: list[dict[str, Any]], out_root: str) -> str:
