@@ -212,11 +212,8 @@ class OceanSurface:
             return np.zeros((n, n)), np.zeros((n, n))
         if self.choppiness != 0.0:
             return self._choppy(t)
-        e = np.exp(-1j * self.omega * t)
-        a, b = self._a * e, self._b * np.conj(e)
-        rate = -1j * self.omega * (a - b)                              # dH/dt
-        both = (a + b) + 1j * rate
-        z = fft.ifft2(both, norm='forward')
+        both = _height_plus_i_rate(self._a, self._b, self.omega, t)
+        z = fft.ifft2(both, norm='forward', overwrite_x=True)
         return np.ascontiguousarray(z.real), np.ascontiguousarray(z.imag)
 
     def lagrangian_fields(self, t: float, with_rate: bool = True) -> dict[str, np.ndarray]:
@@ -336,6 +333,27 @@ def _invert_displacement(fields: np.ndarray, lam: float, cell: float, iterations
                     ry = y + lam * val[3] - big_y
                     x -= (a22 * rx - a12 * ry) / det
                     y -= (a11 * ry - a12 * rx) / det
+
+
+@njit(cache=True)
+def _height_plus_i_rate(a: np.ndarray, b: np.ndarray, omega: np.ndarray,
+                        t: float) -> np.ndarray:
+    """``H + i dH/dt`` of thesis (2.17) in one fused pass (no complex temporaries).
+
+    With ``a = h0(k) e^{-i w t}`` and ``b = conj(h0(-k)) e^{+i w t}``: ``H = a + b`` and
+    ``dH/dt = -i w (a - b)``, so ``H + i dH/dt = a (1 + w) + b (1 - w)``.
+    """
+    rows, cols = a.shape
+    out = np.empty((rows, cols), dtype=np.complex128)
+    for i in range(rows):
+        for j in range(cols):
+            w = omega[i, j]
+            phase = w * t
+            c = math.cos(phase)
+            s = math.sin(phase)
+            ea = complex(c, -s)
+            out[i, j] = a[i, j] * ea * (1.0 + w) + b[i, j] * ea.conjugate() * (1.0 - w)
+    return out
 
 
 def bilinear(grid: np.ndarray, cell: float, x: Any, y: Any) -> np.ndarray:
