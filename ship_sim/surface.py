@@ -346,13 +346,17 @@ def _height_plus_i_rate(a: np.ndarray, b: np.ndarray, omega: np.ndarray,
     rows, cols = a.shape
     out = np.empty((rows, cols), dtype=np.complex128)
     for i in range(rows):
+        mi = (rows - i) % rows
         for j in range(cols):
+            mj = (cols - j) % cols
+            if mi * cols + mj < i * cols + j:
+                continue                    # done with its partner -k (omega(-k) = omega(k))
             w = omega[i, j]
             phase = w * t
-            c = math.cos(phase)
-            s = math.sin(phase)
-            ea = complex(c, -s)
-            out[i, j] = a[i, j] * ea * (1.0 + w) + b[i, j] * ea.conjugate() * (1.0 - w)
+            ea = complex(math.cos(phase), -math.sin(phase))
+            eb = ea.conjugate()
+            out[i, j] = a[i, j] * ea * (1.0 + w) + b[i, j] * eb * (1.0 - w)
+            out[mi, mj] = a[mi, mj] * ea * (1.0 + w) + b[mi, mj] * eb * (1.0 - w)
     return out
 
 
