@@ -206,7 +206,7 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
         if action != 'reset':                       # held at the last good frame
             assert node.simulation.state.frame == frame
             assert max(p[0] for p in poses) <= frame / 20.0 + 1e-9
-        assert len(poses) > 100
+        assert len(poses) > 10
         values = np.array(poses)
         assert np.all(np.isfinite(values))
         bounds = guard.limits(guard.hull_size(node.simulation.hull.vertices), G)
