@@ -6,7 +6,7 @@ positions), each at ``real_time_factor`` 1 with the thesis settings (20 fps x 10
 composition4, the mild Ochi sea on the 256 x 256 grid, default publishing: state topics every
 frame, wave grid 2 Hz, hull 1 Hz), and reads the real-time factor each node achieves from its
 ``/diagnostics`` status (``real_time_factor``, measured by the node over each 1 s status
-period).  ``k`` grows (torus: 1, 2, 3, 4, 6, 8, 12, 16; cargo: 1, 2, 3, 4) until the slowest
+period).  ``k`` grows (torus: 1, 2, 4, 8, 12, 16, 20, 24, 32; cargo: 1 .. 6, 8) until the slowest
 ship falls below 0.95; printed per ``k``: slowest and mean achieved RTF, and the machine's
 load.  A ship "holds" real time when its RTF stays >= 0.95.  ``--quick``: fewer ``k`` and
 shorter measurements.  Other processes on a shared machine lower the figures.
@@ -24,7 +24,8 @@ from ship_sim.config import Config
 THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
           'real_time_factor': 1.0, 'status_period': 1.0}
-COUNTS = {'builtin:torus': (1, 2, 3, 4, 6, 8, 12, 16), 'builtin:cargo': (1, 2, 3, 4)}
+COUNTS = {'builtin:torus': (1, 2, 4, 8, 12, 16, 20, 24, 32),
+          'builtin:cargo': (1, 2, 3, 4, 5, 6, 8)}
 HOLDS = 0.95
 
 
