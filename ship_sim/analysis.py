@@ -325,7 +325,7 @@ def write_summary(summary: dict[str, Any], path: str) -> None:
         stream.write('\n')
 
 
-def load_run(run_dir: str):
+def load_run(run_dir: str) -> tuple[Trajectory, Any, Any]:
     """(Trajectory, Config, Hull or None) of a run directory written by ``ship-sim run``."""
     from ship_sim.config import Config
     trajectory = load_trajectory(os.path.join(run_dir, 'trajectory.csv'))
