@@ -30,10 +30,14 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-trimesh-pip</exec_depend>
+  <exec_depend>python3-networkx</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- ship-sim export / render (optional at run time): usd-core, pygltflib and imageio-ffmpeg
+       come from pip (`pip install usd-core pygltflib imageio-ffmpeg`). -->
+  <exec_depend>python3-imageio</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>python3-pytest</test_depend>
