@@ -88,6 +88,8 @@ def _read_mesh_file(path: str, what: str) -> tuple[np.ndarray, np.ndarray, Optio
     """Read ``path`` with trimesh without merging: (vertices, faces, RGBA colours or None)."""
     import trimesh  # local: importing trimesh costs ~0.3 s, built-ins do not need it
 
+    if os.path.isdir(path):
+        raise MeshError(f"{what} file '{path}' is a folder; expected a mesh file.")
     if not os.path.isfile(path):
         raise MeshError(f"{what} file '{path}' does not exist.")
     extension = os.path.splitext(path)[1].lower()
@@ -137,6 +139,8 @@ def _read_mesh_file(path: str, what: str) -> tuple[np.ndarray, np.ndarray, Optio
 
 
 def _read_weights_file(path: str) -> np.ndarray:
+    if os.path.isdir(path):
+        raise MeshError(f"ship.weights file '{path}' is a folder; expected a text or .npy file.")
     if not os.path.isfile(path):
         raise MeshError(f"ship.weights file '{path}' does not exist.")
     try:

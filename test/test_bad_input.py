@@ -85,7 +85,7 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
     cases = {}
     cases['missing'] = (str(tmp_path / 'nowhere.obj'), 'does not exist')
     (tmp_path / 'folder.obj').mkdir()
-    cases['unreadable'] = (str(tmp_path / 'folder.obj'), 'folder.obj')
+    cases['unreadable'] = (str(tmp_path / 'folder.obj'), 'is a folder')
     (tmp_path / 'garbage.stl').write_bytes(bytes(np.random.default_rng(1).integers(
         0, 256, 3000, dtype=np.uint8)))
     cases['garbage'] = (str(tmp_path / 'garbage.stl'), 'garbage.stl')
