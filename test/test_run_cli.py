@@ -1,9 +1,13 @@
 """``ship-sim run``: the trajectory.csv / params.yaml contract, as a real subprocess."""
 import csv
+import fcntl
 import os
 import pathlib
+import pty
+import struct
 import subprocess
 import sys
+import termios
 
 import numpy as np
 import pytest
@@ -74,3 +78,31 @@ def test_run_refuses_bad_input(tmp_path):
     blocker.write_text('x')
     result = _run('--frames', '1', '--out', str(blocker))
     assert result.returncode == 2 and 'not a directory' in result.stderr
+
+
+def test_progress_bar_on_a_terminal(tmp_path):
+    """stderr on a pseudo-terminal (80 columns, CI unset): tqdm draws the bar to 100 %."""
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack('HHHH', 24, 80, 0, 0))
+    env = {k: v for k, v in os.environ.items() if k != 'CI'}
+    try:
+        result = subprocess.run(
+            [sys.executable, '-m', 'ship_sim.cli', 'run', '--frames', '3',
+             '--out', str(tmp_path / 'tty'), '--set', 'ocean.spectrum=flat',
+             '--set', 'ocean.grid_size=4', '--set', 'solver.substeps=2'],
+            cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=slave, env=env,
+            timeout=300)
+    finally:
+        os.close(slave)
+    shown = b''
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:                     # EIO once the child's end is closed (Linux)
+            break
+        if not chunk:
+            break
+        shown += chunk
+    os.close(master)
+    assert result.returncode == 0
+    assert b'3/3' in shown and b'100%' in shown and b'frame/s' in shown
