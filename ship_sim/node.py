@@ -227,6 +227,7 @@ class ShipSimNode(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = False
         self.rejected_targets = 0
+        self.rejected_parameters = 0
         self.lag_events = 0
         self._topic_target_wall: Optional[float] = None
         self._pending_target: Optional[dict] = None
@@ -317,6 +318,26 @@ class ShipSimNode(Node):
             self.set_descriptor(spec.name, parameter_descriptor(spec),
                                 _parameter_value(spec, config[spec.name]))
         return config
+
+    def set_parameters(self, parameter_list: list[Parameter]) -> list[SetParametersResult]:
+        """rclpy's ``set_parameters``; each refusal is counted and warned about (throttled)."""
+        results = super().set_parameters(parameter_list)
+        for result in results:
+            self._count_refusal(result)
+        return results
+
+    def set_parameters_atomically(self, parameter_list: list[Parameter]
+                                  ) -> SetParametersResult:
+        """rclpy's ``set_parameters_atomically`` (the parameter services call it); counted."""
+        return self._count_refusal(super().set_parameters_atomically(parameter_list))
+
+    def _count_refusal(self, result: SetParametersResult) -> SetParametersResult:
+        if not result.successful:
+            self.rejected_parameters = getattr(self, 'rejected_parameters', 0) + 1
+            self.get_logger().warning(
+                f'parameter set refused: {result.reason} ({self.rejected_parameters} refused '
+                'parameter sets so far)', throttle_duration_sec=WARN_PERIOD)
+        return result
 
     def _pre_set_parameters(self, parameters: list[Parameter]) -> list[Parameter]:
         return [canonical_parameter(parameter) for parameter in parameters]
@@ -650,6 +671,7 @@ class ShipSimNode(Node):
             'frame_cost_ms': f'{1e3 * self._frame_cost:.3f}',
             'publish_cost_ms': f'{1e3 * self._publish_cost:.3f}',
             'lag_events': str(self.lag_events), 'rejected_targets': str(self.rejected_targets),
+            'rejected_parameters': str(self.rejected_parameters),
             'draft': f'{draft:.4f}', 'position': _fmt_vector(state.position)}
         status.values = [KeyValue(key=key, value=value) for key, value in values.items()]
         array = DiagnosticArray(status=[status])

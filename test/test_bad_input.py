@@ -253,8 +253,9 @@ def _ros_parameter(name, value):
         return None
 
 
-def test_node_parameter_sets_refused_or_applied_like_config(node_rig):
+def test_node_parameter_sets_refused_or_applied_like_config(node_rig, capfd):
     node, executor = node_rig
+    started = time.monotonic()
 
     @settings(max_examples=150, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))
@@ -269,7 +270,9 @@ def test_node_parameter_sets_refused_or_applied_like_config(node_rig):
                 parameter.value, 'tolist') else parameter.value.tolist()})
         except (ParameterError, TypeError):
             expected = None
+        refused = node.rejected_parameters
         result = node.set_parameters([parameter])[0]
+        assert node.rejected_parameters == refused + (1 if expected is None else 0)
         if expected is None:
             assert not result.successful, (spec.name, value)
             assert result.reason and '\n' not in result.reason, result.reason
@@ -283,6 +286,13 @@ def test_node_parameter_sets_refused_or_applied_like_config(node_rig):
     check()
     _spin_frames(node, executor)
     assert np.all(np.isfinite(node.simulation.state.position))
+    assert node.rejected_parameters > 10                 # the strategy refuses many
+    refused = node.rejected_parameters                   # the path of ~/set_parameters*
+    assert not node.set_parameters_atomically([Parameter('density', value=math.nan)]).successful
+    assert node.rejected_parameters == refused + 1
+    warnings = [line for line in capfd.readouterr().err.splitlines()
+                if 'refused parameter sets so far' in line]
+    assert 1 <= len(warnings) <= 1 + (time.monotonic() - started) / 5.0, warnings  # throttled
 
 
 def _ros(config, spec):
