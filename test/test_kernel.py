@@ -8,6 +8,9 @@
 - the dry-triangle bound never skips a wet triangle.
 """
 import math
+import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -208,3 +211,24 @@ def test_blown_up_state_does_not_crash_the_kernel(method):
                              inputs['drift_coef'], inputs['kick_coef'], sim._key_times,
                              sim._key_pos, eta0, rate0, eta1, rate1, out)
         assert not np.isfinite(state[kernel.S_POS]) or abs(state[kernel.S_POS]) > 1e100
+
+
+CACHED_START = (
+    'from ship_sim import kernel\n'
+    'from ship_sim.config import Config\n'
+    'from ship_sim.simulation import Simulation\n'
+    "sim = Simulation(Config({'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat',\n"
+    "                         'ocean.grid_size': 4, 'solver.substeps': 2}))\n"
+    'sim.step(1)\n'
+    'stats = kernel.advance_frame.stats\n'
+    'print(sum(stats.cache_hits.values()), sum(stats.cache_misses.values()))\n')
+
+
+def test_second_start_loads_the_compiled_frame_from_the_cache():
+    """A fresh process finds advance_frame in numba's on-disk cache and does not recompile."""
+    root = pathlib.Path(__file__).resolve().parents[1]
+    runs = [subprocess.run([sys.executable, '-c', CACHED_START], cwd=root, capture_output=True,
+                           text=True, timeout=600, check=True).stdout.split()
+            for _ in range(2)]                # the first one fills the cache if it is cold
+    hits, misses = (int(n) for n in runs[1])
+    assert hits >= 1 and misses == 0
