@@ -99,9 +99,12 @@ def plot_track(trajectory: Trajectory, path: str, target: Optional[np.ndarray] =
     ax.plot(x[0], y[0], 'o', color='tab:green', label='start', zorder=4)
     ax.plot(x[-1], y[-1], 's', color='tab:red', label='end', zorder=4)
     if target is not None:
-        ax.plot(target[:, 0], target[:, 1], color='k', ls='--', lw=1.0, label='PID target',
-                zorder=5)
-        ax.plot(target[-1, 0], target[-1, 1], 'x', color='k', zorder=5)
+        if moving:
+            ax.plot(target[:, 0], target[:, 1], color='k', ls='--', lw=1.0, label='PID target',
+                    zorder=5)
+        # a fixed target is only its point: the legend shows the cross then
+        ax.plot(target[-1, 0], target[-1, 1], 'x', color='k', zorder=5,
+                label=None if moving else 'PID target')
     fig.colorbar(points, ax=ax, label='time (s)')
     xs = np.concatenate([x, target[:, 0]]) if target is not None else x
     ys = np.concatenate([y, target[:, 1]]) if target is not None else y
