@@ -160,7 +160,7 @@ def test_cargo_archimedes_and_buoyancy_under_gravity(weights, cargo_default):
         assert rep.pitch > 0.03
         return
     assert abs(rep.pitch) < 0.01
-    # The centroid rule at the same pose, 13,434 even triangles: measured buoyancy -2.1e-4
+    # The centroid rule at the same pose, 13,442 even triangles: measured buoyancy -2.1e-4
     # of M g, pitch lever 1.1 mm (7e-6 L); its own rest draft 1.1 mm deeper.
     cen = hull_hydrostatics(hull, rep.position, rep.orientation, 0.0, RHO, G, 'centroid')
     force_error = abs(cen.force[2] / (hull.total_mass * G) - 1.0)
