@@ -790,7 +790,13 @@ def _fmt_vector(values: Sequence[float]) -> str:
 
 def main(args: Optional[list[str]] = None) -> int:
     """Console script ``ship_sim_node``: spin one node until Ctrl-C or external shutdown."""
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as error:  # rcl's RCLError: a malformed params file or --ros-args rule
+        reason = str(error).replace('failed to initialize rcl: ', '').split(', at /')[0]
+        print(f"ship_sim_node: error: the ROS arguments were refused ({reason.rstrip('.')}).",
+              file=sys.stderr)
+        return 2
     node = None
     try:
         node = ShipSimNode()

@@ -418,12 +418,16 @@ def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(ros_conte
     assert 1 <= len(warnings) <= 2, err[-2000:]         # throttled: one per 5 s
 
 
-def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_domain):
+def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_domain, tmp_path):
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    malformed = tmp_path / 'malformed.yaml'       # rcl parses it in rclpy.init (RCLError)
+    malformed.write_text('/**:\n  ros__parameters:\n    density: [1, 2\n')
     for args, words in ((['-p', 'density:=-1.0'], "'density'"),
                         (['-p', 'ship.mesh:=/nowhere.stl'], 'does not exist'),
-                        (['-p', 'ocean.grid_size:=100'], 'power of two')):
+                        (['-p', 'ocean.grid_size:=100'], 'power of two'),
+                        (['--params-file', str(malformed)], 'malformed.yaml'),
+                        (['-p', 'density'], "'-p density'")):
         result = subprocess.run([sys.executable, '-m', 'ship_sim.node', '--ros-args'] + args,
                                 env=env, cwd=ROOT, capture_output=True, text=True, timeout=120)
         assert result.returncode == 2, (args, result.stderr)
