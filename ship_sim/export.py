@@ -12,8 +12,9 @@ Axes.  The simulation world is ROS ENU, z up (x east, y north).  Maya, Houdini, 
 are y up; ``up='y'`` converts with the proper rotation ``C``: (x, y, z) -> (x, z, -y) (the bow
 axis x stays x, world up z becomes y, north y becomes -z), i.e. ``R' = C R C^T``,
 ``t' = C t`` and mesh points ``C x``.  Defaults: USD keeps z up and says so in the stage
-metadata (``upAxis = "Z"``, USD tools honour it); ``.chan`` and glTF default to y up (glTF
-requires it); CSV stays in the simulation frame.
+metadata (``upAxis = "Z"``: usdview and Omniverse orient by it, Houdini takes it as a hint
+only, so Houdini and Maya users export with ``up='y'``); ``.chan`` and glTF default to y up
+(glTF requires it); CSV stays in the simulation frame.
 
 Frames.  Trajectory frame 0 (t = 0) is DCC frame ``start_frame`` (default 1); USD time codes
 are those frame numbers with ``timeCodesPerSecond = framesPerSecond = solver.frame_rate``.
