@@ -119,6 +119,26 @@ def test_cargo_is_mirror_symmetric(cargo):
     assert abs(hull.inertia[1, 2]) < 1e-9 * hull.inertia[0, 0]
 
 
+def test_cargo_has_a_flat_deck_and_an_aft_deckhouse(cargo):
+    """Issue 3: a deck, and a deckhouse (16 x 18 x 12 m, README) on the aft part of it."""
+    verts = np.asarray(cargo.vertices)
+    centroids, normals, areas = triangle_geometry(verts, np.asarray(cargo.faces))
+    lo, hi = verts.min(axis=0), verts.max(axis=0)
+    length, beam = hi[0] - lo[0], hi[1] - lo[1]
+    deck = lo[2] + builtin_hulls.CARGO_DEPTH
+    flat_up = normals[:, 2] > 1.0 - 1e-9
+    on_deck = flat_up & (np.abs(centroids[:, 2] - deck) < 1e-6)
+    # the deck: most of the length x beam rectangle (fine ends), minus the deckhouse foot
+    assert 0.6 * length * beam < areas[on_deck].sum() < 0.95 * length * beam
+    house = verts[verts[:, 2] > deck + 1e-6]
+    assert len(house) > 0
+    assert house[:, 2].max() == pytest.approx(deck + 12.0, abs=1e-6)
+    assert np.ptp(house[:, 1]) == pytest.approx(18.0, abs=1e-6)
+    assert 0.05 * length < house[:, 0].min() - lo[0] < house[:, 0].max() - lo[0] < 0.25 * length
+    roof = flat_up & (np.abs(centroids[:, 2] - (deck + 12.0)) < 1e-6)
+    assert 0.8 * 16.0 * 18.0 < areas[roof].sum() < 1.1 * 16.0 * 18.0
+
+
 def test_cargo_dimensions_draft_and_block_coefficient(cargo):
     lo, hi = cargo.vertices.min(axis=0), cargo.vertices.max(axis=0)
     assert 150.0 <= hi[0] - lo[0] <= 180.0 and 25.0 <= hi[1] - lo[1] <= 28.0
