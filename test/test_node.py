@@ -256,6 +256,39 @@ def test_atomic_set_is_validated_as_a_whole(rig):
     assert node.config['damping.angular'] == 0.0      # nothing of a refused change applied
 
 
+def test_live_parameters_change_the_running_simulation(rig):
+    """density, pid.* and a publishing rate set on the running node take effect at once."""
+    factory, executor, client = rig
+    node = factory({'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
+                    'hydrostatics.method': 'clipped'})
+    grids = []
+    client.create_subscription(Image, 'wave_height', grids.append, STATE_QOS)
+    equilibrium = client.create_client(Trigger, '/ship_sim/find_equilibrium')
+    # density: the calm-water rest now displaces 500 kg of water twice as dense (Archimedes,
+    # measured with this file's own clipping, not ship_sim's).
+    assert node.set_parameters([Parameter('density', value=2040.0)])[0].successful
+    assert call(executor, equilibrium, Trigger.Request()).success
+    state, hull = node.simulation.state, node.simulation.hull
+    world = telemetry.world_points(hull.vertices, hull.center_of_mass, state.position,
+                                   state.orientation)
+    assert volume_below_zero(world[hull.faces]) == pytest.approx(500.0 / 2040.0, rel=1e-3)
+    # pid.*: gains, enable and target set live steer the ship 5 m along +x.
+    start = node.simulation.state.position.copy()
+    goal = start + np.array([5.0, 0.0, 0.0])
+    assert node.set_parameters_atomically([
+        Parameter('pid.enabled', value=True), Parameter('pid.mass_normalized', value=True),
+        Parameter('pid.kp', value=[4.0, 4.0, 0.0]), Parameter('pid.kd', value=[4.0, 4.0, 0.0]),
+        Parameter('pid.target_position', value=[float(v) for v in goal])]).successful
+    assert spin_until(
+        executor, lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
+                           and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
+    # wave_height_rate: 0 (never) -> 20 Hz starts the grid.
+    spin_until(executor, lambda: False, 0.5)
+    assert not grids
+    assert node.set_parameters([Parameter('wave_height_rate', value=20.0)])[0].successful
+    assert spin_until(executor, lambda: len(grids) >= 2, 60.0)
+
+
 # ------------------------------------------------------------------------------ topics
 def test_state_topics_and_wave_grid_match_the_ocean(rig):
     factory, executor, client = rig
