@@ -217,3 +217,29 @@ def test_console_script_refuses_a_bad_configuration(ros_domain):
     assert errors == ["ship_sim_node: error: parameter 'ocean.grid_size' expects a power of "
                       'two, got 100.'], result.stderr
     assert 'Traceback' not in result.stderr
+
+
+def test_console_script_exits_cleanly_on_external_shutdown(ros_domain, tmp_path):
+    """SIGTERM (what a launch system or ``kill`` sends) shuts rclpy down: exit 0, no traceback."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    log_path = tmp_path / 'node.log'
+    with open(log_path, 'w') as log:
+        process = subprocess.Popen(
+            node_command() + ['--ros-args', '-p', 'ocean.grid_size:=64',
+                              '-p', 'solver.substeps:=20', '-p', 'status_period:=0.5'],
+            cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            end = time.monotonic() + 120.0
+            while ('rtf = ' not in log_path.read_text() and process.poll() is None
+                   and time.monotonic() < end):
+                time.sleep(0.1)
+            assert process.poll() is None, log_path.read_text()
+            assert 'rtf = ' in log_path.read_text()   # running: it printed a status line
+            process.send_signal(signal.SIGTERM)
+            assert process.wait(timeout=30) == 0, log_path.read_text()
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+    assert 'Traceback' not in log_path.read_text(), log_path.read_text()
