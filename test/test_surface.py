@@ -285,3 +285,32 @@ def test_choppy_sea_rate_and_zero_choppiness():
     dt = 1e-4
     fd = (choppy.height_grid(2.0 + dt) - choppy.height_grid(2.0 - dt)) / (2 * dt)
     assert np.sqrt(np.mean((fd - rate) ** 2)) < 0.03 * np.sqrt(np.mean(rate ** 2))
+
+
+class _CountingFFT:
+    """scipy.fft, counting every transform called through it (the real one does the work)."""
+
+    def __init__(self, real):
+        self.real, self.calls = real, []
+
+    def __getattr__(self, name):
+        func = getattr(self.real, name)
+
+        def counted(*args, **kwargs):
+            self.calls.append(name)
+            return func(*args, **kwargs)
+        return counted
+
+
+@pytest.mark.parametrize('choppiness', [0.0, 1.0])
+def test_one_inverse_fft_per_evaluation_time(monkeypatch, choppiness):
+    import ship_sim.surface as surface_module
+    ocean = make(choppiness=choppiness)
+    spy = _CountingFFT(surface_module.fft)
+    monkeypatch.setattr(surface_module, 'fft', spy)
+    for t in (0.0, 1.7, 3.05):
+        before = len(spy.calls)
+        ocean.height_grid(t)
+        ocean.height_and_rate(t + 0.5)
+        assert len(spy.calls) - before == 2
+    assert all(name.startswith('irfft') or name.startswith('ifft') for name in spy.calls)
