@@ -201,6 +201,11 @@ class Pacer:
             (wall - self._wall) * self.real_time_factor * self.frame_rate + 1e-9)
         return max(0, scheduled - frame)
 
+    def achieved(self, wall: float, frame: int) -> float:
+        """Simulated seconds per wall second since the last :meth:`restart` (0 at that instant)."""
+        elapsed = wall - self._wall
+        return (frame - self._frame) / self.frame_rate / elapsed if elapsed > 0.0 else 0.0
+
 
 class ShipSimNode(Node):
     """The ship simulation as a composable rclpy node (default name ``ship_sim``)."""
@@ -490,13 +495,16 @@ class ShipSimNode(Node):
         behind = self._pacer.due(self._now(), self.simulation.state.frame)
         if behind > MAX_LAG_FRAMES:
             self.lag_events += 1
+            # measured over the schedule that just failed (the status line's figure may be
+            # stale, or never computed with status_period 0)
+            achieved = self._pacer.achieved(self._now(), self.simulation.state.frame)
             self._pacer.restart(self._now(), self.simulation.state.frame)
             self.get_logger().warning(
                 f'cannot keep pace with real_time_factor {self._pacer.real_time_factor:g}: one '
                 f'frame costs {1e3 * self._frame_cost:.1f} ms of compute, '
                 f'{1e3 * self._period / self._pacer.real_time_factor:.1f} ms of wall time '
                 'allowed; simulated time falls behind (achieved real-time factor '
-                f'{self._achieved_rtf:.2f}).', throttle_duration_sec=WARN_PERIOD)
+                f'{achieved:.2f}).', throttle_duration_sec=WARN_PERIOD)
 
     def _step_one(self) -> bool:
         """Advance one frame and publish; False when the state became unusable."""

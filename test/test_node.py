@@ -101,6 +101,8 @@ def test_pacer_follows_wall_time_times_rtf():
     assert pacer.due(101.0, 7) == 20
     assert pacer.due(101.0, 20) == 7
     assert pacer.due(101.0, 40) == 0          # ahead: nothing due, never negative
+    assert pacer.achieved(101.0, 27) == pytest.approx(1.0)   # 20 frames at 20 fps in 1 s
+    assert pacer.achieved(102.0, 17) == pytest.approx(0.25)  # fell behind: 10 frames in 2 s
     pacer.real_time_factor = 2.5
     pacer.restart(wall=0.0, frame=0)
     assert pacer.due(2.0, 0) == 100           # 2 s x 2.5 x 20 fps
