@@ -181,7 +181,10 @@ def test_cli_json_contract_and_mesh_export(tmp_path):
     result = run_cli('--json', '--export-mesh', str(path))
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
-    assert tuple(report) == REPORT_KEYS
+    assert tuple(report) == REPORT_KEYS == (   # the contract, spelled out
+        'mass', 'draft', 'displaced_volume', 'waterplane_area', 'center_of_mass',
+        'center_of_buoyancy', 'gm_transverse', 'gm_longitudinal', 'heave_period', 'roll_period',
+        'pitch_period')
     assert report['mass'] == 500.0
     assert report['displaced_volume'] == pytest.approx(500.0 / 1020.0, rel=1e-12)
     assert len(report['center_of_mass']) == 3 and len(report['center_of_buoyancy']) == 3
