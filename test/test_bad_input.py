@@ -162,6 +162,7 @@ BAD_PARAMETERS = [
     (['--set', 'density=.nan'], 'finite'),                        # YAML NaN
     (['--set', 'gravity=.inf'], 'finite'),
     (['--set', 'gravity=-9.8'], "'gravity'"),                     # out of range
+    (['--set', 'ship.initial_velocity=[1.0e300, 0.0, 0.0]'], "'ship.initial_velocity'"),
     (['--set', 'ocean.grid_size=100'], 'power of two'),            # inconsistent
     (['--set', 'ocean.patch_size=5.0'], "'ocean.patch_size'"),     # smaller than a wave
     (['--set', 'pid.trajectory_times=[1.0, 2.0]'], 'pid.trajectory_positions'),
@@ -175,7 +176,7 @@ BAD_PARAMETERS = [
 
 # one case per class runs as its own process (startup ~3 s each on this machine), the rest
 # through cli.main in this process (the same code path; an escaping exception fails the test)
-IN_PROCESS = {1, 3, 6, 7, 9, 11}
+IN_PROCESS = {1, 3, 5, 7, 8, 10, 12}
 
 
 def test_bad_parameters_exit_2_with_one_line(tmp_path, capsys):
@@ -197,6 +198,13 @@ def test_bad_parameters_exit_2_with_one_line(tmp_path, capsys):
         assert lines[0].startswith('ship-sim ocean: error: ') and words in lines[0], (
             args, lines[0])
         assert lines[0].endswith('.') and out == ''
+
+
+def test_an_out_dir_that_cannot_be_created_gets_one_sentence(tmp_path, capsys):
+    (tmp_path / 'a_file').write_text('')
+    code = cli.main(['run', '--frames', '1', '--quiet', '--out', str(tmp_path / 'a_file' / 'x')])
+    assert code == 2
+    _one_sentence(capsys.readouterr().err, '--out', 'cannot be created')
 
 
 def test_exponent_floats_are_numbers_as_in_ros(tmp_path, capsys):

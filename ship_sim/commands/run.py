@@ -109,7 +109,10 @@ def run(args: argparse.Namespace, config: Config) -> int:
     out_dir = args.out
     if os.path.exists(out_dir) and not os.path.isdir(out_dir):
         raise ShipSimError(f"--out '{out_dir}' exists and is not a directory.")
-    os.makedirs(out_dir, exist_ok=True)
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as error:
+        raise ShipSimError(f"--out '{out_dir}' cannot be created ({error.strerror}).") from None
     writers = [cls(args) for cls in WRITERS
                if not hasattr(cls, 'enabled') or cls.enabled(args)]
     existing = [w.filename for w in writers
