@@ -104,20 +104,27 @@ def test_record_a_live_node_and_read_it_back_twice(live_node, tmp_path):
 
 def test_ctrl_c_closes_a_complete_bag(live_node, tmp_path):
     bag = tmp_path / 'bag'
-    process = subprocess.Popen(
-        [sys.executable, '-m', 'ship_sim.cli', 'record', 'pose', '--out', str(bag)],
-        cwd=ROOT, env=live_node, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not list(bag.glob('*.mcap')):
-            time.sleep(0.2)
-        time.sleep(3.0)
-        process.send_signal(signal.SIGINT)
-        out, err = process.communicate(timeout=30)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.wait()
+    err_path = tmp_path / 'record.err'
+    with open(err_path, 'w') as err_file:
+        process = subprocess.Popen(
+            [sys.executable, '-m', 'ship_sim.cli', 'record', 'pose', '--out', str(bag)],
+            cwd=ROOT, env=live_node, stdout=subprocess.PIPE, stderr=err_file, text=True)
+        try:
+            # wait until the recorder has discovered /pose (slow on a loaded machine), then
+            # let it record for 3 s
+            deadline = time.monotonic() + 60
+            while (time.monotonic() < deadline and process.poll() is None
+                   and 'recording /pose' not in err_path.read_text()):
+                time.sleep(0.2)
+            time.sleep(3.0)
+            process.send_signal(signal.SIGINT)
+            out, _ = process.communicate(timeout=30)
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+    err = err_path.read_text()
+    assert 'recording /pose' in err, err
     assert process.returncode == 0, err
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     (topic,) = metadata['topics_with_message_count']
