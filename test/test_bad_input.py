@@ -91,6 +91,10 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
     cases['garbage'] = (str(tmp_path / 'garbage.stl'), 'garbage.stl')
     (tmp_path / 'garbage.obj').write_bytes(b'\x00\xff\x13 not an obj \x9c\n' * 50)
     cases['garbage obj'] = (str(tmp_path / 'garbage.obj'), 'garbage.obj')
+    for extension in ('glb', 'ply', 'off', 'gltf'):          # every other reader trimesh has
+        path = tmp_path / f'garbage.{extension}'
+        path.write_bytes(bytes(np.random.default_rng(2).integers(0, 256, 3000, dtype=np.uint8)))
+        cases[f'garbage {extension}'] = (str(path), f'garbage.{extension}')
     (tmp_path / 'empty.obj').write_text('')
     cases['empty'] = (str(tmp_path / 'empty.obj'), 'empty')
     cases['no faces'] = (_obj(tmp_path / 'points.obj', CUBE_V, []), 'points.obj')
