@@ -42,6 +42,9 @@
   <test_depend>ament_flake8</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <!-- test/test_spectra.py cross-checks PM/JONSWAP/TMA against wavespectra, which has no
+       rosdep key: `pip install wavespectra` (the setup.py 'test' extra has it). -->
   <test_depend>python3-mcap-pip</test_depend>
   <test_depend>python3-mcap-ros2-support-pip</test_depend>
   <test_depend>domain_coordinator</test_depend>
