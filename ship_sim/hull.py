@@ -78,6 +78,8 @@ def triangle_geometry(vertices: np.ndarray, faces: np.ndarray
 
 # --- reading files --------------------------------------------------------------------------
 
+MAX_EXTENT = 1.0e6  # m, largest |vertex coordinate| of a mesh file after ship.scale
+
 
 def _first_line(error: BaseException) -> str:
     text = str(error).strip().splitlines()
@@ -300,6 +302,11 @@ def load_hull(config: Config) -> Hull:
         raw_vertices, raw_faces, colours = _read_mesh_file(name, 'ship.mesh')
         if not np.all(np.isfinite(raw_vertices)):
             raise MeshError(f"ship.mesh file '{name}' has NaN or infinite vertex coordinates.")
+        extent = float(np.max(np.abs(raw_vertices))) * scale
+        if extent > MAX_EXTENT:  # 1e308 coordinates would overflow the geometry into NaN
+            raise MeshError(f"ship.mesh file '{name}' has vertex coordinates up to {extent:.3g} m "
+                            f'(after ship.scale = {scale:g}); expected a hull within '
+                            f'{MAX_EXTENT:g} m of its origin.')
         nominal = 0.0
         raw_weights = None
         if weights_spec in ('', 'uniform'):

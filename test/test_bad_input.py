@@ -105,6 +105,8 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
     nan = [list(v) for v in CUBE_V]
     nan[3][1] = 'nan'
     cases['nan'] = (_obj(tmp_path / 'nan.obj', nan, CUBE_F), 'NaN')
+    huge = [[1e308 * c for c in v] for v in CUBE_V]          # overflowed the areas to NaN
+    cases['huge'] = (_obj(tmp_path / 'huge.obj', huge, CUBE_F), 'within')
     (tmp_path / 'cube.xyz').write_text('1 2 3\n')
     cases['extension'] = (str(tmp_path / 'cube.xyz'), 'extension')
     for name, (mesh, words) in cases.items():
