@@ -26,6 +26,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 ParameterValue, SetParametersResult)
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -326,7 +327,11 @@ class ShipSimNode(Node):
 
     def set_parameters(self, parameter_list: list[Parameter]) -> list[SetParametersResult]:
         """rclpy's ``set_parameters``; each refusal is counted and warned about (throttled)."""
-        results = super().set_parameters(parameter_list)
+        try:
+            results = super().set_parameters(parameter_list)
+        except ParameterNotDeclaredException as error:  # an unknown name: counted, re-raised
+            self._count_refusal(SetParametersResult(successful=False, reason=str(error)))
+            raise
         for result in results:
             self._count_refusal(result)
         return results
@@ -334,7 +339,12 @@ class ShipSimNode(Node):
     def set_parameters_atomically(self, parameter_list: list[Parameter]
                                   ) -> SetParametersResult:
         """rclpy's ``set_parameters_atomically`` (the parameter services call it); counted."""
-        return self._count_refusal(super().set_parameters_atomically(parameter_list))
+        try:
+            result = super().set_parameters_atomically(parameter_list)
+        except ParameterNotDeclaredException as error:
+            self._count_refusal(SetParametersResult(successful=False, reason=str(error)))
+            raise
+        return self._count_refusal(result)
 
     def _count_refusal(self, result: SetParametersResult) -> SetParametersResult:
         if not result.successful:

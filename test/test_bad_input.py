@@ -23,6 +23,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 import rclpy
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
@@ -304,6 +305,9 @@ def test_node_parameter_sets_refused_or_applied_like_config(node_rig, capfd):
     refused = node.rejected_parameters                   # the path of ~/set_parameters*
     assert not node.set_parameters_atomically([Parameter('density', value=math.nan)]).successful
     assert node.rejected_parameters == refused + 1
+    with pytest.raises(ParameterNotDeclaredException):   # an unknown name (the service
+        node.set_parameters_atomically([Parameter('densty', value=1.0)])  # answers a reason)
+    assert node.rejected_parameters == refused + 2
     warnings = [line for line in capfd.readouterr().err.splitlines()
                 if 'refused parameter sets so far' in line]
     assert 1 <= len(warnings) <= 1 + (time.monotonic() - started) / 5.0, warnings  # throttled
