@@ -343,7 +343,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
     np.testing.assert_allclose(placed, expected, atol=1e-9)
 
 
-def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
+def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     factory, executor, client = rig
     node = factory(QUICK_PID)
     pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
@@ -366,6 +366,11 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig):
     end = time.monotonic() + 1.0   # let copies still in flight arrive
     spin_until(executor, lambda: time.monotonic() > end, 2.0)
     rejected = node.rejected_targets
+    # warned about, throttled (rclpy logs to stderr): one sentence, fewer lines than rejections
+    warnings = [line for line in capfd.readouterr().err.splitlines()
+                if 'rejected targets so far' in line]
+    assert 1 <= len(warnings) < rejected, warnings
+    assert 'target_pose' in warnings[0]
     spin_until(executor, lambda: node.simulation.state.time > 5.0, 240.0)
     assert node.rejected_targets == rejected            # counted once each, no more
     assert np.all(np.isfinite(node.simulation.state.position))
