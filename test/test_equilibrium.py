@@ -279,7 +279,8 @@ def test_free_roll_and_heave_periods_match_the_report():
 
 @pytest.mark.parametrize('mesh, force_method', [('builtin:torus', 'centroid'),
                                                 ('builtin:box', 'centroid'),
-                                                ('builtin:torus', 'clipped')])
+                                                ('builtin:torus', 'clipped'),
+                                                ('builtin:box', 'clipped')])
 def test_start_at_equilibrium_stays_at_rest(mesh, force_method):
     from ship_sim.simulation import Simulation
     sim = Simulation(calm(**{'ship.mesh': mesh, 'hydrostatics.method': force_method,
