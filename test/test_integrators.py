@@ -54,6 +54,16 @@ def test_coefficients():
             assert drift.sum() == pytest.approx(1.0, abs=1e-14)
             assert kick.sum() == pytest.approx(1.0, abs=1e-14)
             np.testing.assert_allclose(drift, drift[::-1] if merge else drift, atol=0)
+    # the p6 = 1/(4 - 4^(1/5)), applied to composition4 (2.14): the 25 leapfrog
+    # fractions are the products of the outer and the inner 5-stage coefficients
+    a4, a6 = 1.0 / (4.0 - 4.0 ** (1.0 / 3.0)), 1.0 / (4.0 - 4.0 ** 0.2)
+    assert a6 == pytest.approx(0.3730658277332728, abs=1e-15)
+    inner = np.array([a4, a4, 1.0 - 4.0 * a4, a4, a4])
+    outer = np.array([a6, a6, 1.0 - 4.0 * a6, a6, a6])
+    np.testing.assert_allclose(integrators.leapfrog_fractions('composition4'), inner,
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(integrators.leapfrog_fractions('composition6'),
+                               np.outer(outer, inner).ravel(), rtol=0, atol=1e-15)
     assert integrators.canonical_method('sixth') == 'composition4'
     assert integrators.order('sixth') == 4
     with pytest.raises(ParameterError, match='solver.method'):
