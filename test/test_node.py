@@ -435,7 +435,7 @@ def test_velocity_target_and_timeout(rig):
     assert spin_until(executor, moving_west, 240.0)
 
 
-def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
+def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     factory, executor, client = rig
     statuses = []
     client.create_subscription(DiagnosticArray, '/diagnostics',
@@ -465,6 +465,12 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig):
         frames.append(node.simulation.state.frame)
     assert node.lag_events >= 1
     assert len(statuses) and any(st.level == DiagnosticStatus.WARN for st in statuses)
+    # a throttled warning says so, with the factor achieved over the failed schedule
+    warnings = [line for line in capfd.readouterr().err.splitlines()
+                if 'cannot keep pace with real_time_factor 1000' in line]
+    assert 1 <= len(warnings) < node.lag_events, warnings
+    achieved = float(warnings[0].split('achieved real-time factor ')[1].split(')')[0])
+    assert 0.0 < achieved < 1000.0
     steps = np.diff(frames)
     assert steps.min() >= 0 and node.simulation.state.time < 1000.0 * 3.0
 
