@@ -811,9 +811,11 @@ def comparison_figures(rows: list[dict[str, Any]], out_root: str) -> list[str]:
                 ax.grid(alpha=0.3)
         axes[0, 0].set_ylabel('COM height z (m)')
         axes[1, 0].set_ylabel('tilt (deg)')
-        if axes[0, 0].get_legend_handles_labels()[0]:
-            axes[0, 0].legend(fontsize=8, title='damping', title_fontsize=8)
-        fig.tight_layout()
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        if handles:  # one legend above the panels, so it hides no curve
+            fig.legend(handles, labels, loc='upper center', ncol=len(handles), fontsize=9,
+                       title='damping', title_fontsize=9, frameon=False)
+        fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.92))
         path = os.path.join(out_root, f'{hull}_damping.png')
         fig.savefig(path, dpi=100)
         plt.close(fig)
