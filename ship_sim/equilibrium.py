@@ -332,6 +332,12 @@ def _half_period(sim, hull, density, gravity, sea_level, force_method, max_time)
             raise ShipSimError(f'the half-period equilibrium saw no two turning points within '
                                f'{max_time:g} s of simulated time.')
         state = sim.step(1)
+        if not np.any(state.force):     # no wet triangle: a jump or a fall, not a bob
+            raise ShipSimError(
+                f'the half-period equilibrium needs the hull in the water for its whole bob, '
+                f"but from 'ship.initial_position' z = {position[2]:g} m it was out of the "
+                f'water at t = {float(state.time):g} s; start nearer rest or use the direct '
+                f'or damping method.')
         times.append(float(state.time))
         heights.append(float(state.position[2]))
         speeds.append(float(state.velocity[2]))

@@ -237,6 +237,16 @@ def test_method1_half_period_matches_direct_solve():
     assert rep.method == 'half_period'
 
 
+def test_method1_refuses_a_bob_that_leaves_the_water():
+    """The default torus start (COM on the surface, buoyancy 4.6 M g) is thrown clear of the
+    water: a mean over that flight is no equilibrium, so it is refused in one sentence."""
+    with pytest.raises(ShipSimError, match=r'out of the water.*direct or damping method\.$'):
+        find_equilibrium(calm(**{'ship.mesh': 'builtin:torus'}), method='half_period')
+    result = run_cli('--method', 'half_period')
+    assert result.returncode == 2 and result.stderr.count('\n') == 1
+    assert 'out of the water' in result.stderr and 'Traceback' not in result.stderr
+
+
 @pytest.mark.parametrize('mesh, force_method', [('builtin:box', 'clipped'),
                                                 ('builtin:torus', 'centroid')])
 def test_method2_damping_matches_direct_solve(mesh, force_method):
