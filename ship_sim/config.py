@@ -423,6 +423,9 @@ def read_params_file(path: str, node_fqn: str = '/ship_sim') -> dict[str, Any]:
         raise ParameterError(f"params file '{path}' does not exist.") from None
     except OSError as error:
         raise ParameterError(f"params file '{path}' cannot be read ({error.strerror}).") from None
+    except UnicodeDecodeError:
+        raise ParameterError(f"params file '{path}' is not UTF-8 text (expected a ROS 2 "
+                             'parameters YAML file).') from None
     except yaml.YAMLError as error:
         mark = getattr(error, 'problem_mark', None)
         where = f' at line {mark.line + 1}' if mark is not None else ''

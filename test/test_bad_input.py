@@ -178,18 +178,21 @@ BAD_PARAMETERS = [
     (['--params-file', '{malformed}'], 'not valid YAML'),
     (['--params-file', '{flat}'], 'ros__parameters'),
     (['--params-file', '{missing}'], 'does not exist'),
+    (['--params-file', '{binary}'], 'UTF-8'),
 ]
 
 
 # one case per class runs as its own process (startup ~3 s each on this machine), the rest
 # through cli.main in this process (the same code path; an escaping exception fails the test)
-IN_PROCESS = {1, 3, 5, 7, 8, 10, 12}
+IN_PROCESS = {1, 3, 5, 7, 8, 10, 12, 14}
 
 
 def test_bad_parameters_exit_2_with_one_line(tmp_path, capsys):
     (tmp_path / 'malformed.yaml').write_text('/**:\n  ros__parameters:\n    density: [1, 2\n')
     (tmp_path / 'flat.yaml').write_text('density: 1000.0\n')
-    paths = {name: str(tmp_path / f'{name}.yaml') for name in ('malformed', 'flat', 'missing')}
+    (tmp_path / 'binary.yaml').write_bytes(bytes(range(256)) * 4)
+    paths = {name: str(tmp_path / f'{name}.yaml')
+             for name in ('malformed', 'flat', 'missing', 'binary')}
     for index, (args, words) in enumerate(BAD_PARAMETERS):
         args = ['ocean', '--json'] + [arg.format(**paths) for arg in args]
         if index in IN_PROCESS:
