@@ -32,6 +32,7 @@ from ship_sim.analysis import load_run, quaternion_matrices, Trajectory
 from ship_sim.errors import ShipSimError
 
 FORMATS = ('usd', 'chan', 'csv', 'gltf')
+USD_EXTENSIONS = ('.usd', '.usda', '.usdc')  # what Usd.Stage.CreateNew can write
 DEFAULT_UP = {'usd': 'z', 'chan': 'y', 'csv': 'z', 'gltf': 'y'}
 Z_TO_Y = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # ENU -> y up
 CHAN_ORDER = 'xyz'  # extrinsic x then y then z: R = Rz Ry Rx (Houdini/Maya default 'xyz')
@@ -250,6 +251,9 @@ def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int 
                            'transforms only).')
     if ocean_cells < 0 or ocean_cells > 1024:
         raise ShipSimError(f'export --ocean expects 1 to 1024 cells per side, got {ocean_cells}.')
+    if fmt == 'usd' and os.path.splitext(out)[1].lower() not in USD_EXTENSIONS:
+        raise ShipSimError(f"export --out '{out}' expects a {', '.join(USD_EXTENSIONS)} file "
+                           'for --format usd.')
     trajectory, config, hull = load_run(run_dir)
     if hull is None:
         raise ShipSimError(f"run '{run_dir}': its hull (params.yaml ship.*) cannot be loaded.")

@@ -152,6 +152,15 @@ def test_export_of_a_missing_run_is_a_user_error(tmp_path):
     assert 'cannot be read' in result.stderr
 
 
+def test_usd_with_a_foreign_extension_is_a_user_error(run_dir, tmp_path):
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'export', str(run_dir), '--format', 'usd',
+         '--out', str(tmp_path / 'ship.abc')], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert 'ship.abc' in result.stderr and '.usda' in result.stderr
+    assert 'Traceback' not in result.stderr
+
+
 def test_usd_ocean_surface_is_animated_with_the_run_sea(run_dir, tmp_path):
     from pxr import Usd, UsdGeom
 
