@@ -69,6 +69,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except ShipSimError as error:
         print(f'ship-sim {args.command}: error: {error}', file=sys.stderr)
         return 2
+    except MemoryError:  # e.g. ocean.grid_size 4096 on a small machine
+        print(f'ship-sim {args.command}: error: out of memory; lower ocean.grid_size (or the '
+              'mesh size / frame count) and try again.', file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f'ship-sim {args.command}: interrupted.', file=sys.stderr)
         return 130

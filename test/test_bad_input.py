@@ -217,6 +217,20 @@ def test_an_out_dir_that_cannot_be_created_gets_one_sentence(tmp_path, capsys):
     _one_sentence(capsys.readouterr().err, '--out', 'cannot be created')
 
 
+def test_running_out_of_memory_is_one_sentence():
+    import resource
+
+    def limit() -> None:                  # 1.5 GB of address space: a 4096^2 ocean needs more
+        resource.setrlimit(resource.RLIMIT_AS, (1_500_000_000, 1_500_000_000))
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'ocean', '--json', '--set',
+         'ocean.grid_size=4096', '--set', 'ocean.patch_size=100000.0'],
+        capture_output=True, text=True, timeout=120, cwd=ROOT, preexec_fn=limit)
+    lines = result.stderr.strip().splitlines()
+    assert result.returncode == 2 and len(lines) == 1, result.stderr[-2000:]
+    assert 'out of memory' in lines[0] and 'Traceback' not in result.stderr
+
+
 def test_exponent_floats_are_numbers_as_in_ros(tmp_path, capsys):
     """PyYAML (YAML 1.1) reads ``1e5`` as a string; ROS 2 and YAML 1.2 read a double."""
     params = tmp_path / 'fetch.yaml'
