@@ -822,6 +822,10 @@ def main(args: Optional[list[str]] = None) -> int:
     except ShipSimError as error:
         print(f'ship_sim_node: error: {error}', file=sys.stderr)
         return 2
+    except MemoryError:
+        print('ship_sim_node: error: out of memory; lower ocean.grid_size (or the mesh size) '
+              'and try again.', file=sys.stderr)
+        return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
