@@ -249,6 +249,8 @@ def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int 
     if ocean_cells and fmt != 'usd':
         raise ShipSimError('export --ocean expects --format usd (the other formats carry '
                            'transforms only).')
+    if not ocean_margin >= 0:
+        raise ShipSimError(f'export --ocean-margin expects metres >= 0, got {ocean_margin:g}.')
     if ocean_cells < 0 or ocean_cells > 1024:
         raise ShipSimError(f'export --ocean expects 1 to 1024 cells per side, got {ocean_cells}.')
     if fmt == 'usd' and os.path.splitext(out)[1].lower() not in USD_EXTENSIONS:

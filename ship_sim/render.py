@@ -148,6 +148,8 @@ def render_run(run_dir: str, out: str, frames: str = '', camera: str = 'chase',
         raise ShipSimError(f"--out expects a .png, .gif or .mp4 file, got '{out}'.")
     if step < 1:
         raise ShipSimError(f'--step expects a positive integer, got {step}.')
+    if fps is not None and not fps > 0:
+        raise ShipSimError(f'--fps expects a positive playback rate in frames/s, got {fps:g}.')
     trajectory, config, hull = load_run(run_dir)
     if hull is None:
         raise ShipSimError(f"run '{run_dir}': its hull (params.yaml ship.*) cannot be loaded.")

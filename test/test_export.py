@@ -187,3 +187,8 @@ def test_usd_ocean_surface_is_animated_with_the_run_sea(run_dir, tmp_path):
         [sys.executable, '-m', 'ship_sim.cli', 'export', str(run_dir), '--format', 'chan',
          '--ocean', '8'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and '--format usd' in result.stderr
+    result = subprocess.run(
+        [sys.executable, '-m', 'ship_sim.cli', 'export', str(run_dir), '--format', 'usd',
+         '--out', str(tmp_path / 'm.usda'), '--ocean', '4', '--ocean-margin', '-4'],
+        capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and '--ocean-margin' in result.stderr

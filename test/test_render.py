@@ -97,6 +97,8 @@ def test_frame_ranges_are_checked():
 def test_bad_output_extension_is_a_user_error(run_dir, tmp_path):
     result = _cli('render', run_dir, '--out', tmp_path / 'x.avi')
     assert result.returncode == 2 and '.png, .gif or .mp4' in result.stderr
+    result = _cli('render', run_dir, '--out', tmp_path / 'x.gif', '--fps', '-3')
+    assert result.returncode == 2 and '--fps' in result.stderr
 
 
 def test_plots_are_written_and_not_blank(run_dir, tmp_path):
