@@ -46,10 +46,22 @@ def _params_files(text: str) -> list:
     return files
 
 
+def _whole(text: str, name: str, minimum: int) -> int:
+    """``text`` as a whole number >= ``minimum``; one sentence (ValueError) otherwise."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < minimum:
+        raise ValueError(f"launch argument '{name}' expects a whole number >= {minimum}, "
+                         f'got {text!r}.')
+    return value
+
+
 def fleet_nodes(context) -> list:
     """One ``Node`` action per ship, namespaces ``shipK``."""
-    count = int(LaunchConfiguration('ships').perform(context))
-    first = int(LaunchConfiguration('first').perform(context))
+    count = _whole(LaunchConfiguration('ships').perform(context), 'ships', 1)
+    first = _whole(LaunchConfiguration('first').perform(context), 'first', 0)
     parameters = _params_files(LaunchConfiguration('params_files').perform(context))
     return [Node(package=PACKAGE, executable='ship_sim_node', name='ship_sim',
                  namespace=f'ship{index}', parameters=parameters, output='screen',
