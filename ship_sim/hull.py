@@ -174,9 +174,11 @@ def _check_weights(weights: np.ndarray, source: str) -> np.ndarray:
 
 def _weld(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Merge coincident vertices (first occurrence order kept): (vertices, faces, raw->new)."""
-    span = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
-    tolerance = max(span, 1e-300) * WELD_TOLERANCE
-    keys = np.round(vertices / tolerance).astype(np.int64)
+    low = vertices.min(axis=0)
+    span = float(np.linalg.norm(vertices.max(axis=0) - low))
+    tolerance = (span if span > 0.0 else 1.0) * WELD_TOLERANCE
+    # keys relative to the lowest corner: at most 1 / WELD_TOLERANCE, never an int64 overflow
+    keys = np.round((vertices - low) / tolerance).astype(np.int64)
     _, index, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     order = np.argsort(index)
     rank = np.empty_like(order)
@@ -302,7 +304,7 @@ def load_hull(config: Config) -> Hull:
         raw_vertices, raw_faces, colours = _read_mesh_file(name, 'ship.mesh')
         if not np.all(np.isfinite(raw_vertices)):
             raise MeshError(f"ship.mesh file '{name}' has NaN or infinite vertex coordinates.")
-        extent = float(np.max(np.abs(raw_vertices))) * scale
+        extent = float(np.max(np.abs(raw_vertices), initial=0.0)) * scale
         if extent > MAX_EXTENT:  # 1e308 coordinates would overflow the geometry into NaN
             raise MeshError(f"ship.mesh file '{name}' has vertex coordinates up to {extent:.3g} m "
                             f'(after ship.scale = {scale:g}); expected a hull within '

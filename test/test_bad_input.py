@@ -17,6 +17,7 @@ import pathlib
 import subprocess
 import sys
 import time
+import warnings
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from hypothesis import given, HealthCheck, settings, strategies as st
@@ -29,7 +30,7 @@ from rclpy.parameter import Parameter
 
 from ship_sim import cli, telemetry
 from ship_sim.config import Config, PARAMETERS
-from ship_sim.errors import ParameterError, ShipSimError
+from ship_sim.errors import MeshError, ParameterError, ShipSimError
 from ship_sim.hull import load_hull
 from ship_sim.node import parameter_overrides, ShipSimNode, TARGET_QOS
 
@@ -82,6 +83,7 @@ def test_repairable_meshes_load_with_the_right_volume(tmp_path, capsys):
         assert len(hull.faces) == 12, name
 
 
+@pytest.mark.filterwarnings('error::RuntimeWarning')   # numpy noise on stderr is not a sentence
 def test_broken_meshes_get_one_sentence(tmp_path, capsys):
     cases = {}
     cases['missing'] = (str(tmp_path / 'nowhere.obj'), 'does not exist')
@@ -106,6 +108,9 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
     nan = [list(v) for v in CUBE_V]
     nan[3][1] = 'nan'
     cases['nan'] = (_obj(tmp_path / 'nan.obj', nan, CUBE_F), 'NaN')
+    point = [(1.0, 1.0, 1.0)] * 4                   # all coincident: the weld overflowed
+    tetra = [(1, 3, 2), (1, 2, 4), (1, 4, 3), (2, 3, 4)]
+    cases['coincident'] = (_obj(tmp_path / 'point.obj', point, tetra), 'fewer than four')
     huge = [[1e308 * c for c in v] for v in CUBE_V]          # overflowed the areas to NaN
     cases['huge'] = (_obj(tmp_path / 'huge.obj', huge, CUBE_F), 'within')
     (tmp_path / 'cube.xyz').write_text('1 2 3\n')
@@ -114,6 +119,34 @@ def test_broken_meshes_get_one_sentence(tmp_path, capsys):
         code, err = _main(capsys, tmp_path, f'ship.mesh={mesh}', 'ship.mass=500.0')
         assert code == 2, (name, err)
         _one_sentence(err, 'ship.mesh', words)
+
+
+MESH_TEXT = st.lists(st.sampled_from(['v 0 0 0', 'v 1 0 0', 'v 0 1 0', 'v 0 0 1', 'v nan 0 1',
+                                      'v 1e308 1 1', 'f 1 2 3', 'f 1 3 4 2', 'f 1 2 9',
+                                      'f 0 0 0', 'f -1 -2 -3', 'vn 0 0 1', 'solid x',
+                                      'facet normal 0 0 1', 'vertex 0 0 0', 'ply', '{"asset":',
+                                      '\x00\xff', '']), max_size=20).map('\n'.join)
+
+
+def test_any_mesh_bytes_load_or_get_one_mesh_error(tmp_path):
+    """Property: whatever a mesh file holds, load_hull builds a Hull or raises MeshError."""
+    @settings(max_examples=300, deadline=None, derandomize=True,
+              suppress_health_check=list(HealthCheck))
+    @given(extension=st.sampled_from(['obj', 'stl', 'ply', 'off', 'glb', 'gltf']),
+           content=st.one_of(st.binary(max_size=400), MESH_TEXT.map(str.encode)))
+    def check(extension, content):
+        path = tmp_path / f'mesh.{extension}'
+        path.write_bytes(content)
+        try:
+            with warnings.catch_warnings():          # a RuntimeWarning is noise on stderr
+                warnings.simplefilter('error', RuntimeWarning)
+                hull = load_hull(Config({'ship.mesh': str(path), 'ship.mass': 100.0}))
+        except MeshError as error:
+            text = str(error)
+            assert text.endswith('.') and '\n' not in text and 'ship.mesh' in text, text
+        else:
+            assert hull.volume > 0.0 and np.all(np.isfinite(hull.vertices))
+    check()
 
 
 def test_absurd_scales_get_one_sentence(tmp_path, capsys):
