@@ -18,32 +18,14 @@ Arguments:
 * ``first`` -- index of the first ship (``first:=4 ships:=3`` starts ship4..ship6, e.g. the
   share of a second machine).
 """
-import os
-
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from ship_sim.launch_support import params_files
+
 PACKAGE = 'ship_sim'
-
-
-def _config_dir() -> str:
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        return os.path.join(get_package_share_directory(PACKAGE), 'config')
-    except Exception:  # not installed with colcon: the source tree
-        return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                            'config')
-
-
-def _params_files(text: str) -> list:
-    files = []
-    for name in text.replace(',', ' ').split():
-        if not os.path.isabs(name) and not os.path.exists(name):
-            name = os.path.join(_config_dir(), name)
-        files.append(name)
-    return files
 
 
 def _whole(text: str, name: str, minimum: int) -> int:
@@ -62,7 +44,7 @@ def fleet_nodes(context) -> list:
     """One ``Node`` action per ship, namespaces ``shipK``."""
     count = _whole(LaunchConfiguration('ships').perform(context), 'ships', 1)
     first = _whole(LaunchConfiguration('first').perform(context), 'first', 0)
-    parameters = _params_files(LaunchConfiguration('params_files').perform(context))
+    parameters = params_files(LaunchConfiguration('params_files').perform(context))
     return [Node(package=PACKAGE, executable='ship_sim_node', name='ship_sim',
                  namespace=f'ship{index}', parameters=parameters, output='screen',
                  emulate_tty=True)

@@ -11,33 +11,15 @@ Arguments (``ros2 launch ship_sim ship_sim.launch.py name:=value``):
 * ``record`` -- also start ``ros2 bag record`` (MCAP) of pose, twist, odom, wrench,
   wave_height, wave_height/info, hull, /clock and /diagnostics; ``bag`` names its folder.
 """
-import os
-
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from ship_sim.launch_support import params_files
+
 PACKAGE = 'ship_sim'
 TOPICS = ('pose', 'twist', 'odom', 'wrench', 'wave_height', 'wave_height/info', 'hull')
-
-
-def _config_dir() -> str:
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        return os.path.join(get_package_share_directory(PACKAGE), 'config')
-    except Exception:  # not installed with colcon: the source tree
-        return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                            'config')
-
-
-def _params_files(text: str) -> list:
-    files = []
-    for name in text.replace(',', ' ').split():
-        if not os.path.isabs(name) and not os.path.exists(name):
-            name = os.path.join(_config_dir(), name)
-        files.append(name)
-    return files
 
 
 def _truthy(text: str) -> bool:
@@ -47,7 +29,7 @@ def _truthy(text: str) -> bool:
 def _launch_setup(context, *args, **kwargs):
     namespace = LaunchConfiguration('namespace').perform(context).strip('/')
     use_sim_time = _truthy(LaunchConfiguration('use_sim_time').perform(context))
-    parameters = _params_files(LaunchConfiguration('params_files').perform(context))
+    parameters = params_files(LaunchConfiguration('params_files').perform(context))
     parameters.append({'use_sim_time': use_sim_time})
     actions = [Node(package=PACKAGE, executable='ship_sim_node', name='ship_sim',
                     namespace=namespace, parameters=parameters, output='screen',
