@@ -66,8 +66,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'ship-sim = ship_sim.cli:main',
-            'ship_sim_node = ship_sim.node:main',
+            'ship-sim = ship_sim.cli.main:main',
+            'ship_sim_node = ship_sim.ros.node:main',
         ],
     },
 )

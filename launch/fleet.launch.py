@@ -23,7 +23,7 @@ from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-from ship_sim.launch_support import params_files
+from ship_sim.ros.launch_support import params_files
 
 PACKAGE = 'ship_sim'
 

@@ -1,10 +1,34 @@
-"""Shared fixtures.  Keep this file small: add a fixture only when several test files need it."""
+"""Shared fixtures and the test kinds.
+
+Tests live in folders by kind, and each folder is a pytest marker (``pytest -m "not ros"``):
+
+- ``unit/``: one module's contract (config, meshes, summaries, telemetry numbers, lint);
+- ``physics/``: the physics against independent truth (spectra, hydrostatics, periods,
+  convergence orders, bit-identity of trajectories);
+- ``e2e/``: the ``ship-sim`` command line run as processes, its files read back by other
+  libraries;
+- ``ros/``: the ROS 2 node and recorder over real DDS (skipped where rclpy is not installed).
+
+Keep this file small: add a fixture only when several test files need it.
+"""
 import os
+import pathlib
 
 import pytest
 
 # DDS traffic of the tests stays on this machine (and each test gets its own domain below).
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+
+KINDS = ('unit', 'physics', 'e2e', 'ros')
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test with the kind of the folder it lives in."""
+    for item in items:
+        kind = pathlib.Path(str(item.fspath)).resolve().relative_to(HERE).parts[0]
+        if kind in KINDS:
+            item.add_marker(getattr(pytest.mark, kind))
 
 
 @pytest.fixture

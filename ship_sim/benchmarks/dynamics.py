@@ -26,10 +26,10 @@ from typing import Optional
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ship_sim import integrators
 from ship_sim.config import Config
-from ship_sim.hull import load_hull
-from ship_sim.simulation import Simulation
+from ship_sim.dynamics import integrators
+from ship_sim.dynamics.simulation import Simulation
+from ship_sim.hull.loading import load_hull
 
 THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,

@@ -31,7 +31,7 @@ HOLDS = 0.95
 
 def node_command(namespace: str, values: dict) -> list:
     """``ship_sim_node`` as a process in ``namespace`` with ``values`` as ``-p`` overrides."""
-    command = [sys.executable, '-m', 'ship_sim.node', '--ros-args', '-r', f'__ns:={namespace}',
+    command = [sys.executable, '-m', 'ship_sim.ros.node', '--ros-args', '-r', f'__ns:={namespace}',
                '-r', '__node:=ship_sim']
     for key, value in values.items():
         if isinstance(value, (list, tuple)):

@@ -32,7 +32,7 @@ def _measure(config: Config, seconds: float, domain: int) -> dict:
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import Image
 
-    from ship_sim.node import parameter_overrides, ShipSimNode, stamp, STATE_QOS
+    from ship_sim.ros.node import parameter_overrides, ShipSimNode, stamp, STATE_QOS
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)

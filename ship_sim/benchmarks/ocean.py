@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from ship_sim.config import Config
-from ship_sim.surface import bilinear, interpolated_heights, OceanSurface
+from ship_sim.ocean.surface import bilinear, interpolated_heights, OceanSurface
 
 
 def _best(func: Callable[[], object], repeats: int) -> float:

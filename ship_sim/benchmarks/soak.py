@@ -8,7 +8,7 @@ Soak
     undamped, started with its centre of mass at the sea level (far below its equilibrium)
     and rolled 0.2 rad, pitched 0.1 rad, clipped waterline forces,
     composition4 with 10 sub-steps per frame (h = 5 ms: 144,000 frames of 2 h simulated
-    time take ~2-3 minutes here), driven through a :class:`~ship_sim.node.ShipSimNode` at
+    time take ~2-3 minutes here), driven through a :class:`~ship_sim.ros.node.ShipSimNode` at
     ``real_time_factor`` 0 (as fast as possible) with a listener on ``pose`` and ``/clock``
     in the same executor.  Printed every 10 %: simulated time, frames per wall second, poses and
     clocks the listener received per wall second (it shares the executor with the node and
@@ -66,9 +66,10 @@ def rss_mb() -> float:
 
 def orthonormality_error(sim: Any) -> float:
     """``max |R^T R - I|`` of the rotation built from the solver's raw (kernel) quaternion."""
-    from ship_sim import kernel, telemetry
+    from ship_sim.dynamics import kernel
+    from ship_sim.geometry import rotation
     raw = sim.kernel_inputs()['state'][kernel.S_QUAT:kernel.S_QUAT + 4]
-    rot = telemetry.rotation_matrix(raw)
+    rot = rotation.rotation_matrix(raw)
     return float(np.max(np.abs(rot.T @ rot - np.eye(3))))
 
 
@@ -79,9 +80,9 @@ def mechanical_energy(sim: Any, position: Optional[np.ndarray] = None,
     ``E = m v^2 / 2 + omega . L / 2 + m g z_G + rho g V_sub (sea_level - z_B)``: the last term
     is the potential of the pressure force (its derivative along a heave is ``-rho g V_sub``,
     the buoyancy); ``V_sub`` and the centre of buoyancy ``z_B`` come from the numpy reference
-    :func:`ship_sim.hydrostatics.hull_hydrostatics` (waterline clipping, exact in calm water).
+    :func:`ship_sim.hull.hydrostatics.hull_hydrostatics` (waterline clipping, exact in calm water).
     """
-    from ship_sim.hydrostatics import hull_hydrostatics
+    from ship_sim.hull.hydrostatics import hull_hydrostatics
     state, hull, cfg = sim.state, sim.hull, sim.config
     position = state.position if position is None else np.asarray(position, float)
     orientation = state.orientation if orientation is None else orientation
@@ -99,7 +100,7 @@ def mechanical_energy(sim: Any, position: Optional[np.ndarray] = None,
 
 def equilibrium_energy(sim: Any) -> float:
     """:func:`mechanical_energy` of the hull at its calm-water equilibrium, J."""
-    from ship_sim.equilibrium import find_equilibrium
+    from ship_sim.dynamics.equilibrium import find_equilibrium
     report = find_equilibrium(sim.config, sim.hull, method='direct')
     return mechanical_energy(sim, report.position, report.orientation, at_rest=True)
 
@@ -121,7 +122,7 @@ def _soak(config: Config, frames: int, domain: int) -> None:
     from geometry_msgs.msg import PoseStamped
     from rosgraph_msgs.msg import Clock
 
-    from ship_sim.node import parameter_overrides, ShipSimNode, STATE_QOS
+    from ship_sim.ros.node import parameter_overrides, ShipSimNode, STATE_QOS
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)
@@ -200,7 +201,7 @@ def flood(domain: int, seconds: float, rate: float) -> int:
     from rclpy.context import Context
     from geometry_msgs.msg import PoseStamped
 
-    from ship_sim.node import TARGET_QOS
+    from ship_sim.ros.node import TARGET_QOS
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)
@@ -240,7 +241,7 @@ def _flood(config: Config, seconds: float, domain: int) -> None:
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
 
-    from ship_sim.node import parameter_overrides, ShipSimNode
+    from ship_sim.ros.node import parameter_overrides, ShipSimNode
 
     print(f'flood: thesis torus (20 fps x 100 sub-steps, mild Ochi sea, PID on), {seconds:g} s '
           f'per phase; a second process publishes target_pose at {FLOOD_RATE:g} Hz (every '

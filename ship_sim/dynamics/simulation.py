@@ -1,0 +1,396 @@
+"""The rigid ship on the ocean: the Python API everything else uses (thesis chapter 2).
+
+:class:`Simulation` builds the hull (:func:`ship_sim.hull.loading.load_hull`) and the ocean
+(:class:`ship_sim.ocean.surface.OceanSurface`) from a :class:`~ship_sim.config.Config` unless they
+are given, and advances frames with ONE compiled call each (:func:`ship_sim.dynamics.kernel.
+advance_frame`: all solver sub-steps x all triangles).  Per frame the ocean is evaluated once
+(``height_and_rate`` at the frame's end time); the end grids of frame k are the start grids of
+frame k + 1 and the kernel interpolates between them at every sub-step's own time.
+
+Frames: body frame = model frame translated to the centre of mass (x bow, y port, z up);
+positions, velocities, angular velocities, force and torque are world (ENU) quantities.
+Simulation time = frame / ``solver.frame_rate``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+import math
+from typing import Optional
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ship_sim.config import Config, PARAMETERS_BY_NAME
+from ship_sim.dynamics import guard
+from ship_sim.dynamics import integrators
+from ship_sim.dynamics import kernel
+from ship_sim.dynamics.control import control_settings, Targets
+from ship_sim.errors import InstabilityError, MeshError, ParameterError
+from ship_sim.hull.equilibrium import solve_equilibrium
+from ship_sim.hull.loading import Hull, load_hull
+from ship_sim.ocean.surface import OceanSurface
+
+
+@dataclass(frozen=True)
+class ShipState:
+    """The ship at one frame (SI units, world frame ENU unless stated)."""
+
+    time: float                   # s, simulation time = frame / solver.frame_rate
+    frame: int
+    position: np.ndarray          # (3,) centre of mass, m
+    orientation: np.ndarray       # (4,) unit quaternion x, y, z, w (body -> world)
+    velocity: np.ndarray          # (3,) COM velocity, m/s
+    angular_velocity: np.ndarray  # (3,) rad/s
+    force: np.ndarray             # (3,) hydrostatic (pressure) force on the hull, N
+    torque: np.ndarray            # (3,) hydrostatic torque about the COM, N m
+    angular_momentum: np.ndarray  # (3,) about the COM, kg m^2/s
+    wetted_area: float            # m^2 of hull under water (wet triangles / clipped pieces)
+    pid_integral: np.ndarray      # (3,) PID error integral, m s
+
+    def rotation_matrix(self) -> np.ndarray:
+        """Body -> world rotation (3, 3)."""
+        return Rotation.from_quat(self.orientation).as_matrix()
+
+
+@dataclass(frozen=True)
+class _Snapshot:
+    state: np.ndarray
+    frame: int
+    grids: tuple
+    ship_state: ShipState
+
+
+def _quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.array(kernel.quat_multiply(*a, *b))
+
+
+def _vector(value, name: str, length: int = 3) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ParameterError(f'{name} expects {length} numbers, got {value!r}.') from None
+    if array.size != length or not np.all(np.isfinite(array)):
+        raise ParameterError(f'{name} expects {length} finite numbers, got {value!r}.')
+    return array
+
+
+class Simulation:
+    """A rigid hull on the FFT ocean, advanced frame by frame (see the module docstring)."""
+
+    def __init__(self, config: Config, hull: Optional[Hull] = None,
+                 ocean: Optional[OceanSurface] = None) -> None:
+        self.config = config
+        self.hull = load_hull(config) if hull is None else hull
+        self.ocean = OceanSurface(config) if ocean is None else ocean
+        self._targets = Targets()
+        self._equilibrium_pose = None
+        self._prepare_hull()
+        self._configure()
+        self.reset()
+
+    # --- set-up -----------------------------------------------------------------------------
+    def _prepare_hull(self) -> None:
+        """Principal-frame triangle table for the kernel (thesis 2.1: r_a,init = c_a - p_cm)."""
+        hull = self.hull
+        if not hull.total_mass > 0.0:
+            raise ParameterError(f"parameter 'ship.mass' expects a positive mass, got "
+                                 f'{hull.total_mass:g}.')
+        moments, axes = np.linalg.eigh(np.asarray(hull.inertia, float))
+        if not moments[0] > 1e-12 * max(moments[2], 1e-300):
+            raise MeshError(f"hull '{hull.name}' has a singular inertia tensor (a flat or "
+                            'degenerate mesh); a closed 3-D hull was expected.')
+        if np.linalg.det(axes) < 0.0:
+            axes[:, 2] = -axes[:, 2]
+        self._axes = axes                                  # model coords = axes @ principal
+        self._axes_quat = Rotation.from_matrix(axes).as_quat()
+        self._axes_quat_conj = self._axes_quat * np.array([-1.0, -1.0, -1.0, 1.0])
+        com = np.asarray(hull.center_of_mass, float)
+        # Triangles sorted bottom to top (model z): the kernel's "certainly dry" test then
+        # splits the table into two runs and its branch is predictable.  Sums only reorder.
+        order = np.argsort(np.asarray(hull.centroids, float)[:, 2], kind='stable')
+        r = (np.asarray(hull.centroids, float)[order] - com) @ axes   # principal frame
+        n = np.asarray(hull.normals, float)[order] @ axes
+        area = np.asarray(hull.areas, float)[order]
+        faces = np.asarray(hull.faces)[order]
+        corners = (np.asarray(hull.vertices, float)[faces] - com) @ axes   # (F, 3, 3)
+        tri = np.zeros((len(area), kernel.TRI_COLS))
+        tri[:, kernel.T_R:kernel.T_R + 3] = r
+        tri[:, kernel.T_AN:kernel.T_AN + 3] = area[:, None] * n
+        tri[:, kernel.T_AM:kernel.T_AM + 3] = area[:, None] * np.cross(r, n)
+        tri[:, kernel.T_AREA] = area
+        tri[:, kernel.T_RADIUS] = np.linalg.norm(corners - r[:, None, :], axis=2).max(axis=1)
+        tri[:, kernel.T_N:kernel.T_N + 3] = n
+        up = axes[2, :]                                    # model z axis, principal coords
+        height = r @ up                                    # sorted ascending (see above)
+        tri[:, kernel.T_KEY_CENTROID] = height
+        lowest = height - tri[:, kernel.T_RADIUS]
+        tri[:, kernel.T_KEY_LOWEST] = np.minimum.accumulate(lowest[::-1])[::-1]
+        self._up = up
+        self._reach = float(np.max(np.linalg.norm(
+            corners - (corners @ up)[:, :, None] * up, axis=2)))
+        self._tri = np.ascontiguousarray(tri)
+        self._verts = np.ascontiguousarray(corners.reshape(-1, 9))
+        self._moments = moments
+        self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)
+        self._bow = axes[0, :].copy()                      # model x axis, principal coords
+        flat = corners.reshape(-1, 3)
+        self._box = (0.5 * (flat.max(axis=0) + flat.min(axis=0)),
+                     0.5 * (flat.max(axis=0) - flat.min(axis=0)))
+
+    def _configure(self) -> None:
+        """Pack the live parameters (solver, forces, controller) for the kernel."""
+        cfg = self.config
+        method = integrators.canonical_method(cfg['solver.method'])
+        mass = float(self.hull.total_mass)
+        yaw_inertia = float(np.asarray(self.hull.inertia)[2, 2])
+        ctl = control_settings(cfg, mass, yaw_inertia, self._targets)
+        self.frame_rate = float(cfg['solver.frame_rate'])
+        substeps = int(cfg['solver.substeps'])
+        rotation = kernel.ROTATION_MODES[cfg['solver.rotation']]
+        # merging neighbouring half drifts is exact only for the thesis' frozen-omega drift
+        # with no trapezoid-integrated heading error
+        merge = rotation == kernel.ROTATION_THESIS and ctl.heading_ki == 0.0
+        self._drift_coef, self._kick_coef = integrators.stage_coefficients(method, merge)
+        p = np.zeros(kernel.PARAM_SIZE)
+        p[kernel.P_DENSITY] = cfg['density']
+        p[kernel.P_GRAVITY] = cfg['gravity']
+        p[kernel.P_SEA_LEVEL] = self.ocean.sea_level
+        p[kernel.P_STEP] = 1.0 / (self.frame_rate * substeps)
+        p[kernel.P_CELL] = self.ocean.cell_size
+        p[kernel.P_MASS] = mass
+        p[kernel.P_INV_INERTIA:kernel.P_INV_INERTIA + 3] = 1.0 / self._moments
+        p[kernel.P_INERTIA:kernel.P_INERTIA + 3] = self._moments
+        p[kernel.P_FIRST_MOMENT:kernel.P_FIRST_MOMENT + 3] = self._first_moment
+        p[kernel.P_BOW:kernel.P_BOW + 3] = self._bow
+        p[kernel.P_KP:kernel.P_KP + 3] = ctl.kp
+        p[kernel.P_KI:kernel.P_KI + 3] = ctl.ki
+        p[kernel.P_KD:kernel.P_KD + 3] = ctl.kd
+        p[kernel.P_TARGET_POS:kernel.P_TARGET_POS + 3] = ctl.target_position
+        p[kernel.P_TARGET_VEL:kernel.P_TARGET_VEL + 3] = ctl.target_velocity
+        p[kernel.P_INTEGRAL_LIMIT] = ctl.integral_limit
+        p[kernel.P_HEADING_KP] = ctl.heading_kp
+        p[kernel.P_HEADING_KI] = ctl.heading_ki
+        p[kernel.P_HEADING_KD] = ctl.heading_kd
+        p[kernel.P_HEADING_TARGET] = ctl.heading_target
+        p[kernel.P_ANGULAR_DAMPING] = ctl.angular_damping
+        p[kernel.P_LINEAR_DAMPING] = ctl.linear_damping
+        p[kernel.P_BOX_CENTER:kernel.P_BOX_CENTER + 3] = self._box[0]
+        p[kernel.P_BOX_HALF:kernel.P_BOX_HALF + 3] = self._box[1]
+        p[kernel.P_UP:kernel.P_UP + 3] = self._up
+        p[kernel.P_REACH] = self._reach
+        if hasattr(self, '_params'):
+            p[kernel.P_GRID_T0] = self._params[kernel.P_GRID_T0]
+            p[kernel.P_GRID_T1] = self._params[kernel.P_GRID_T1]
+            p[kernel.P_ZMAX] = self._params[kernel.P_ZMAX]
+        self._params = p
+        modes = np.zeros(kernel.MODE_SIZE, dtype=np.int64)
+        modes[kernel.M_SUBSTEPS] = substeps
+        modes[kernel.M_ROTATION] = rotation
+        modes[kernel.M_HYDRO] = kernel.HYDRO_METHODS[cfg['hydrostatics.method']]
+        modes[kernel.M_FLAT] = 1 if self.ocean.is_flat else 0
+        modes[kernel.M_TRAJECTORY] = 1 if ctl.use_trajectory else 0
+        modes[kernel.M_FIXED_VELOCITY] = 1 if ctl.fixed_velocity else 0
+        self._modes = modes
+        self._key_times = ctl.trajectory_times
+        self._key_pos = ctl.trajectory_positions
+        self._limits = guard.limits_for(cfg, self.hull, self.ocean.sea_level)
+
+    def _grids(self, t: float) -> tuple:
+        """(eta, rate) of the ocean at time t, excluding sea level (flat: tiny zero grids)."""
+        if self.ocean.is_flat:
+            zero = np.zeros((1, 1))
+            return zero, zero
+        eta, rate = self.ocean.height_and_rate(t)
+        return (np.ascontiguousarray(eta, dtype=np.float64),
+                np.ascontiguousarray(rate, dtype=np.float64))
+
+    def _initial_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        cfg = self.config
+        position = np.array(cfg['ship.initial_position'], dtype=float)
+        orientation = Rotation.from_euler('xyz', cfg['ship.initial_orientation']).as_quat()
+        if cfg['ship.start_at_equilibrium']:
+            if self._equilibrium_pose is None:
+                report = solve_equilibrium(cfg, self.hull)
+                self._equilibrium_pose = (np.array(report.position, float),
+                                          np.array(report.orientation, float))
+            position, orientation = (a.copy() for a in self._equilibrium_pose)
+        return position, orientation
+
+    # --- state conversion -------------------------------------------------------------------
+    def _set_pose(self, position, orientation, velocity, angular_velocity) -> None:
+        s = self._state
+        s[kernel.S_POS:kernel.S_POS + 3] = position
+        quat = np.asarray(orientation, float)
+        quat = quat / np.linalg.norm(quat)
+        s[kernel.S_QUAT:kernel.S_QUAT + 4] = _quat_multiply(quat, self._axes_quat)
+        s[kernel.S_VEL:kernel.S_VEL + 3] = velocity
+        omega = np.asarray(angular_velocity, float)
+        s[kernel.S_OMEGA:kernel.S_OMEGA + 3] = omega
+        rot = Rotation.from_quat(s[kernel.S_QUAT:kernel.S_QUAT + 4]).as_matrix()
+        s[kernel.S_MOMENTUM:kernel.S_MOMENTUM + 3] = rot @ (self._moments * (rot.T @ omega))
+
+    def _make_state(self, force: np.ndarray, torque: np.ndarray, wet: float) -> ShipState:
+        s = self._state
+        quat = _quat_multiply(s[kernel.S_QUAT:kernel.S_QUAT + 4], self._axes_quat_conj)
+        quat /= np.linalg.norm(quat)
+        return ShipState(
+            time=self._frame / self.frame_rate, frame=self._frame,
+            position=s[kernel.S_POS:kernel.S_POS + 3].copy(), orientation=quat,
+            velocity=s[kernel.S_VEL:kernel.S_VEL + 3].copy(),
+            angular_velocity=s[kernel.S_OMEGA:kernel.S_OMEGA + 3].copy(),
+            force=np.array(force, float), torque=np.array(torque, float),
+            angular_momentum=s[kernel.S_MOMENTUM:kernel.S_MOMENTUM + 3].copy(),
+            wetted_area=float(wet),
+            pid_integral=s[kernel.S_INTEGRAL:kernel.S_INTEGRAL + 3].copy())
+
+    def _evaluate_forces(self) -> ShipState:
+        """Hydrostatic force/torque at the current pose and time (no motion)."""
+        p = self._params.copy()
+        p[kernel.P_GRID_T0] = self._grid_time
+        p[kernel.P_GRID_T1] = self._grid_time + 1.0
+        p[kernel.P_ZMAX] = self._outside_bound()
+        eta, rate = self._grid[0], self._grid[1]
+        out = np.zeros(kernel.OUT_SIZE)
+        self._state[kernel.S_TIME] = self._grid_time
+        kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
+                                 eta, rate, eta, rate, out)
+        return self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
+                                out[kernel.O_TORQUE:kernel.O_TORQUE + 3], out[kernel.O_WET_AREA])
+
+    def _outside_bound(self) -> float:
+        """Surface bound for triangles outside the kernel's ocean window (see kernel.py).
+
+        The window under the hull carries its own tight bound; outside it (a hull moving
+        faster than the window's margin) nothing is assumed in a wavy sea.
+        """
+        return self.ocean.sea_level if self.ocean.is_flat else math.inf
+
+    # --- public API -------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulation time of the current frame, s."""
+        return self._frame / self.frame_rate
+
+    @property
+    def frame(self) -> int:
+        return self._frame
+
+    def reset(self) -> None:
+        """Initial state from the configuration, controller integrators zero, ocean time 0."""
+        self._targets = Targets()
+        self._configure()
+        self._state = np.zeros(kernel.STATE_SIZE)
+        self._frame = 0
+        position, orientation = self._initial_pose()
+        self._set_pose(position, orientation, self.config['ship.initial_velocity'],
+                       self.config['ship.initial_angular_velocity'])
+        self._grid_time = 0.0
+        self._grid = self._grids(0.0)
+        self.state = self._evaluate_forces()
+
+    def step(self, frames: int = 1) -> ShipState:
+        """Advance ``frames`` frames (each ONE compiled call) and return the new state.
+
+        Raises :class:`~ship_sim.errors.InstabilityError` (the cause:
+        :mod:`ship_sim.dynamics.guard`)
+        when a frame ends non-finite or absurd; the simulation is then back at the last good
+        frame.
+        """
+        out = np.zeros(kernel.OUT_SIZE)
+        for _ in range(int(frames)):
+            good = self.snapshot()
+            t0 = self._frame / self.frame_rate
+            t1 = (self._frame + 1) / self.frame_rate
+            end = self._grids(t1)
+            p = self._params
+            p[kernel.P_GRID_T0] = t0
+            p[kernel.P_GRID_T1] = t1
+            p[kernel.P_ZMAX] = self._outside_bound()
+            self._state[kernel.S_TIME] = t0
+            kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
+                                 self._drift_coef, self._kick_coef, self._key_times,
+                                 self._key_pos, self._grid[0], self._grid[1], end[0], end[1],
+                                 out)
+            self._frame += 1
+            self._state[kernel.S_TIME] = t1
+            self._grid = end
+            self._grid_time = t1
+            self.state = self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
+                                          out[kernel.O_TORQUE:kernel.O_TORQUE + 3],
+                                          out[kernel.O_WET_AREA])
+            cause = guard.check(self.state, self._limits)
+            if cause is not None:
+                self.restore(good)
+                raise InstabilityError(cause)
+        return self.state
+
+    def apply_config(self, config: Config) -> None:
+        """Apply live parameter changes; ParameterError naming a changed read_only parameter."""
+        changed = sorted(self.config.changed(config))
+        frozen = [name for name in changed if PARAMETERS_BY_NAME[name].read_only]
+        if frozen:
+            raise ParameterError(f"parameter '{frozen[0]}' is read-only while running (it needs "
+                                 'a rebuild of the ocean or the hull); restart to change it.')
+        self.config = config
+        if {'density', 'gravity', 'hydrostatics.method'} & set(changed):
+            self._equilibrium_pose = None        # ship.start_at_equilibrium: re-solve on reset
+        self._configure()
+
+    def set_target(self, position=None, velocity=None, yaw=None) -> None:
+        """Override the configured PID targets (position m, velocity m/s, yaw rad) until reset."""
+        changes = {}
+        if position is not None:
+            changes['position'] = tuple(_vector(position, 'target position'))
+        if velocity is not None:
+            changes['velocity'] = tuple(_vector(velocity, 'target velocity'))
+        if yaw is not None:
+            yaw_value = _vector(yaw, 'target yaw', 1)[0]
+            changes['yaw'] = float(math.remainder(yaw_value, 2.0 * math.pi))
+        self._targets = replace(self._targets, **changes)
+        self._configure()
+
+    def find_equilibrium(self):
+        """Place the ship at calm-water rest (x, y, yaw kept), at rest; return the report."""
+        yaw = float(Rotation.from_quat(self.state.orientation).as_euler('xyz')[2])
+        report = solve_equilibrium(self.config, self.hull, position=self.state.position,
+                                   yaw=yaw)
+        self._set_pose(report.position, report.orientation, np.zeros(3), np.zeros(3))
+        self._state[kernel.S_INTEGRAL:kernel.S_INTEGRAL + 3] = 0.0
+        self._state[kernel.S_HEADING] = 0.0
+        self.state = self._evaluate_forces()
+        return report
+
+    def snapshot(self) -> object:
+        """An opaque copy of the dynamic state (pose, velocities, integrals, frame, ocean)."""
+        return _Snapshot(self._state.copy(), self._frame, self._grid, self.state)
+
+    def restore(self, snapshot: object) -> None:
+        """Return to a :meth:`snapshot` (configuration and targets stay as they are now)."""
+        if not isinstance(snapshot, _Snapshot):
+            raise ParameterError('restore expects a snapshot made by Simulation.snapshot().')
+        self._state = snapshot.state.copy()
+        self._frame = snapshot.frame
+        self._grid = snapshot.grids
+        self._grid_time = snapshot.frame / self.frame_rate
+        self.state = snapshot.ship_state
+
+    def render_vertices(self) -> np.ndarray:
+        """Render mesh vertices in the world: p_cm + R (v_model - c_model), thesis (2.6)."""
+        rot = Rotation.from_quat(self.state.orientation).as_matrix()
+        local = np.asarray(self.hull.render_vertices, float) - self.hull.center_of_mass
+        return self.state.position + local @ rot.T
+
+    def wave_height_grid(self, t: Optional[float] = None) -> np.ndarray:
+        """(N, N) world surface heights incl. sea level at time t (default: now), m."""
+        n = self.ocean.grid_size
+        if t is None or float(t) == self._grid_time:
+            if self.ocean.is_flat:
+                return np.full((n, n), self.ocean.sea_level)
+            return self._grid[0] + self.ocean.sea_level
+        return self.ocean.height_grid(float(t)) + self.ocean.sea_level
+
+    def kernel_inputs(self) -> dict:
+        """The kernel's current argument arrays (for benchmarks and tests; do not modify)."""
+        return {'tri': self._tri, 'verts': self._verts, 'params': self._params,
+                'modes': self._modes, 'drift_coef': self._drift_coef,
+                'kick_coef': self._kick_coef, 'state': self._state}

@@ -1,0 +1,1 @@
+"""Geometry shared by every layer: rotations (numpy and numba) and triangle-mesh cleaning."""

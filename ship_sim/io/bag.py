@@ -1,0 +1,353 @@
+"""rosbag2 bags (MCAP storage, metadata version 9, as Jazzy's ``ros2 bag record`` writes).
+
+:class:`BagFile` wraps the ``rosbags`` writer with the Jazzy type store (serialisation is the
+library's, never hand-written CDR) and records offered QoS profiles in ``metadata.yaml`` and
+in the MCAP channel metadata, as rosbag2 does.  :class:`BagWriter` is a ``ship-sim run``
+output writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) producing ``DIR/bag``
+with the topics and types the node publishes (TEAM.md message contract), built from the same
+:mod:`ship_sim.ros.telemetry` numbers, every stamp and log time = simulation time:
+
+=====================  =================================  ==================================
+topic                  type                               when
+=====================  =================================  ==================================
+``/clock``             rosgraph_msgs/msg/Clock            every frame
+``/pose``              geometry_msgs/msg/PoseStamped      every frame (or ``publish_rate``)
+``/twist``             geometry_msgs/msg/Twist            same (body frame)
+``/odom``              nav_msgs/msg/Odometry              same (twist in ``child_frame_id``)
+``/wrench``            geometry_msgs/msg/WrenchStamped    same (hydrostatic, about the COM)
+``/wave_height``       sensor_msgs/msg/Image (32FC1)      ``wave_height_rate``
+``/wave_height/info``  nav_msgs/msg/MapMetaData           once (transient local)
+``/hull``              visualization_msgs/msg/Marker      ``hull_rate`` (transient local)
+``/tf``                tf2_msgs/msg/TFMessage             with ``/pose``: frame_id -> child
+=====================  =================================  ==================================
+
+The hull marker carries the render mesh in the body frame and the ship's pose (as the node's).
+Schedules follow the node: the first frame publishes everything, later frames publish a
+topic of rate r when an instant k / r lies in (previous time, time].  The node's
+``/diagnostics`` (wall-clock status) has no offline counterpart and is not recorded.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import shutil
+from typing import Any, Optional, Sequence
+
+import numpy as np
+from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                QosReliability, QosTime)
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import get_typestore, Stores
+
+from ship_sim.errors import ShipSimError
+from ship_sim.ros import telemetry
+
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+BAG_VERSION = 9  # rosbag2 metadata version written by Jazzy
+
+# rmw's "infinite" duration as ros2 bag record stores it (INT64_MAX nanoseconds).
+INFINITE = QosTime(sec=9223372036, nsec=854775807)
+
+
+def offered_qos(reliable: bool = True, transient_local: bool = False) -> Qos:
+    """An offered QoS profile as Jazzy's recorder stores it (publisher endpoint info).
+
+    Endpoint info carries no history or depth, so rosbag2 writes ``unknown`` / 0 for them.
+    """
+    return Qos(
+        history=QosHistory.UNKNOWN, depth=0,
+        reliability=QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
+        durability=(QosDurability.TRANSIENT_LOCAL if transient_local
+                    else QosDurability.VOLATILE),
+        deadline=INFINITE, lifespan=INFINITE, liveliness=QosLiveliness.AUTOMATIC,
+        liveliness_lease_duration=INFINITE, avoid_ros_namespace_conventions=False)
+
+
+# Topic -> (type, offered QoS): what ship_sim/node.py publishes (see TEAM.md).
+TOPICS: dict[str, tuple[str, Qos]] = {
+    '/clock': ('rosgraph_msgs/msg/Clock', offered_qos()),
+    '/pose': ('geometry_msgs/msg/PoseStamped', offered_qos()),
+    '/twist': ('geometry_msgs/msg/Twist', offered_qos()),
+    '/odom': ('nav_msgs/msg/Odometry', offered_qos()),
+    '/wrench': ('geometry_msgs/msg/WrenchStamped', offered_qos()),
+    '/wave_height': ('sensor_msgs/msg/Image', offered_qos()),
+    '/wave_height/info': ('nav_msgs/msg/MapMetaData', offered_qos(transient_local=True)),
+    '/hull': ('visualization_msgs/msg/Marker', offered_qos(transient_local=True)),
+    '/tf': ('tf2_msgs/msg/TFMessage', offered_qos()),
+}
+# The node's hull marker: namespace = node name, this colour (r, g, b, a).
+HULL_NAMESPACE = 'ship_sim'
+HULL_COLOR = (0.8, 0.8, 0.8, 1.0)
+
+
+def nanoseconds(seconds: float) -> int:
+    """Simulation time (s) -> integer nanoseconds (the bag's log time)."""
+    return int(round(float(seconds) * 1e9))
+
+
+class BagFile:
+    """A rosbag2 bag being written: MCAP, metadata version 9, Jazzy types."""
+
+    def __init__(self, path: str, overwrite: bool = False) -> None:
+        if os.path.exists(path):
+            if not overwrite:
+                raise ShipSimError(f"bag '{path}' exists already; choose another directory.")
+            shutil.rmtree(path)
+        self.path = path
+        self._writer = Writer(path, version=BAG_VERSION, storage_plugin=StoragePlugin.MCAP)
+        self._writer.open()
+        self._connections: dict[str, Any] = {}
+        self._last: dict[str, int] = {}
+
+    def add_topic(self, topic: str, msgtype: str, qos: Sequence[Qos] = ()) -> None:
+        """Register ``topic`` of ``msgtype`` with its offered QoS profiles."""
+        if topic in self._connections:
+            return
+        if msgtype not in TYPESTORE.types:
+            raise ShipSimError(f"topic '{topic}' has type '{msgtype}', unknown to Jazzy.")
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=TYPESTORE, offered_qos_profiles=list(qos))
+
+    def write(self, topic: str, message: Any, time_ns: int) -> None:
+        """Serialise ``message`` (a typestore object) and write it at log time ``time_ns``."""
+        connection = self._connections[topic]
+        self.write_raw(topic, TYPESTORE.serialize_cdr(message, connection.msgtype), time_ns)
+
+    def write_raw(self, topic: str, data: bytes, time_ns: int) -> None:
+        """Write already CDR-serialised bytes (as received from DDS)."""
+        self._writer.write(self._connections[topic], int(time_ns), data)
+        self._last[topic] = int(time_ns)
+
+    def close(self) -> None:
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+
+
+# --- message construction (numbers from ship_sim.ros.telemetry) ---------------------------------
+
+_T = TYPESTORE.types
+
+
+def _time(time_ns: int) -> Any:
+    return _T['builtin_interfaces/msg/Time'](sec=time_ns // 1_000_000_000,
+                                             nanosec=time_ns % 1_000_000_000)
+
+
+def _header(time_ns: int, frame_id: str) -> Any:
+    return _T['std_msgs/msg/Header'](stamp=_time(time_ns), frame_id=frame_id)
+
+
+def _vector(values: Sequence[float]) -> Any:
+    x, y, z = (float(v) for v in values)
+    return _T['geometry_msgs/msg/Vector3'](x=x, y=y, z=z)
+
+
+def _point(values: Sequence[float]) -> Any:
+    x, y, z = (float(v) for v in values)
+    return _T['geometry_msgs/msg/Point'](x=x, y=y, z=z)
+
+
+def _pose(position: Sequence[float], orientation: Sequence[float]) -> Any:
+    x, y, z, w = (float(v) for v in orientation)
+    return _T['geometry_msgs/msg/Pose'](
+        position=_point(position), orientation=_T['geometry_msgs/msg/Quaternion'](
+            x=x, y=y, z=z, w=w))
+
+
+def clock_message(time_ns: int) -> Any:
+    return _T['rosgraph_msgs/msg/Clock'](clock=_time(time_ns))
+
+
+def pose_message(state: Any, time_ns: int, frame_id: str) -> Any:
+    return _T['geometry_msgs/msg/PoseStamped'](
+        header=_header(time_ns, frame_id), pose=_pose(state.position, state.orientation))
+
+
+def twist_message(state: Any) -> Any:
+    linear, angular = telemetry.body_twist(state.orientation, state.velocity,
+                                           state.angular_velocity)
+    return _T['geometry_msgs/msg/Twist'](linear=_vector(linear), angular=_vector(angular))
+
+
+def odometry_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
+    covariance = np.asarray(telemetry.ODOM_POSE_COVARIANCE, dtype=np.float64)
+    return _T['nav_msgs/msg/Odometry'](
+        header=_header(time_ns, frame_id), child_frame_id=child_frame_id,
+        pose=_T['geometry_msgs/msg/PoseWithCovariance'](
+            pose=_pose(state.position, state.orientation), covariance=covariance),
+        twist=_T['geometry_msgs/msg/TwistWithCovariance'](
+            twist=twist_message(state),
+            covariance=np.asarray(telemetry.ODOM_TWIST_COVARIANCE, dtype=np.float64)))
+
+
+def wrench_message(state: Any, time_ns: int, frame_id: str) -> Any:
+    return _T['geometry_msgs/msg/WrenchStamped'](
+        header=_header(time_ns, frame_id),
+        wrench=_T['geometry_msgs/msg/Wrench'](force=_vector(state.force),
+                                              torque=_vector(state.torque)))
+
+
+def grid_message(grid: np.ndarray, time_ns: int, frame_id: str) -> Any:
+    image = telemetry.grid_image(grid)
+    return _T['sensor_msgs/msg/Image'](
+        header=_header(time_ns, frame_id), height=image.height, width=image.width,
+        encoding=image.encoding, is_bigendian=image.is_bigendian, step=image.step,
+        data=np.frombuffer(image.data, dtype=np.uint8))
+
+
+def grid_info_message(grid_size: int, patch_size: float, sea_level: float,
+                      time_ns: int) -> Any:
+    geometry = telemetry.grid_geometry(grid_size, patch_size, sea_level)
+    return _T['nav_msgs/msg/MapMetaData'](
+        map_load_time=_time(time_ns), resolution=geometry.resolution, width=geometry.width,
+        height=geometry.height, origin=_pose(geometry.origin, (0.0, 0.0, 0.0, 1.0)))
+
+
+def tf_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
+    x, y, z, w = (float(v) for v in state.orientation)
+    transform = _T['geometry_msgs/msg/TransformStamped'](
+        header=_header(time_ns, frame_id), child_frame_id=child_frame_id,
+        transform=_T['geometry_msgs/msg/Transform'](
+            translation=_vector(state.position),
+            rotation=_T['geometry_msgs/msg/Quaternion'](x=x, y=y, z=z, w=w)))
+    return _T['tf2_msgs/msg/TFMessage'](transforms=[transform])
+
+
+def hull_message(points: Sequence[Any], state: Any, time_ns: int, frame_id: str,
+                 namespace: str = HULL_NAMESPACE) -> Any:
+    """The node's hull marker: TRIANGLE_LIST of body-frame corner points (3 per face, model
+    frame relative to the COM) placed in ``frame_id`` by ``pose`` = the ship's pose, so
+    ``pose * points`` are the world render vertices (thesis 2.6).  ``points``: Point objects
+    from :func:`hull_points` (built once)."""
+    marker = _T['visualization_msgs/msg/Marker']
+    r, g, b, a = HULL_COLOR
+    return marker(
+        header=_header(time_ns, frame_id), ns=namespace, id=0, type=marker.TRIANGLE_LIST,
+        action=marker.ADD, pose=_pose(state.position, state.orientation),
+        scale=_vector((1.0, 1.0, 1.0)),
+        color=_T['std_msgs/msg/ColorRGBA'](r=r, g=g, b=b, a=a),
+        lifetime=_T['builtin_interfaces/msg/Duration'](sec=0, nanosec=0), frame_locked=False,
+        points=list(points), colors=[], texture_resource='',
+        texture=_T['sensor_msgs/msg/CompressedImage'](
+            header=_header(0, ''), format='', data=np.zeros(0, dtype=np.uint8)),
+        uv_coordinates=[], text='', mesh_resource='',
+        mesh_file=_T['visualization_msgs/msg/MeshFile'](
+            filename='', data=np.zeros(0, dtype=np.uint8)),
+        mesh_use_embedded_materials=False)
+
+
+def hull_points(hull: Any) -> list[Any]:
+    """Body-frame corner Points of the render mesh (``telemetry.hull_triangles``)."""
+    body = telemetry.hull_triangles(np.asarray(hull.render_vertices) - hull.center_of_mass,
+                                    hull.render_faces)
+    return [_point(p) for p in body]
+
+
+class RateGate:
+    """Decides which frames publish a topic of rate ``rate`` (Hz; 0 = never, None = always).
+
+    Like a timer on simulation time started at t = 0: a frame publishes when it is the first
+    one at or past the next multiple of ``1/rate`` (the first frame always publishes).
+    """
+
+    def __init__(self, rate: Optional[float]) -> None:
+        self.rate = rate
+        self._last: Optional[int] = None
+
+    def due(self, time: float) -> bool:
+        if self.rate is None:
+            return True
+        if self.rate <= 0:
+            return False
+        tick = math.floor(float(time) * self.rate + 1e-9)
+        if self._last is None or tick > self._last:
+            self._last = tick
+            return True
+        return False
+
+
+class BagWriter:
+    """``ship-sim run`` writer: the live node's topics, recorded into ``DIR/bag``.
+
+    ``DIR/bag`` is replaced if it exists (a bag folder cannot be appended to).
+    """
+
+    filename = 'bag'
+
+    def __init__(self, args: Optional[argparse.Namespace] = None, name: str = 'bag',
+                 namespace: str = '/') -> None:
+        self.name = name
+        self.namespace = '/' + namespace.strip('/') if namespace.strip('/') else ''
+        self.bag: Optional[BagFile] = None
+
+    @classmethod
+    def add_arguments(cls, parser: argparse.ArgumentParser) -> None:
+        parser.add_argument('--no-bag', action='store_true',
+                            help='Do not write the rosbag2 bag DIR/bag.')
+
+    @classmethod
+    def enabled(cls, args: argparse.Namespace) -> bool:
+        return not getattr(args, 'no_bag', False)
+
+    def topic(self, relative: str) -> str:
+        return f'{self.namespace}/{relative.lstrip("/")}'
+
+    def open(self, out_dir: str, sim: Any) -> None:
+        config = sim.config
+        self.sim = sim
+        self.bag = BagFile(os.path.join(out_dir, self.name), overwrite=True)
+        self.frame_id = config['frame_id']
+        self.child_frame_id = config['child_frame_id']
+        publish_rate = config['publish_rate']
+        self.state_gate = RateGate(publish_rate if publish_rate > 0 else None)
+        self.grid_gate = RateGate(config['wave_height_rate'])
+        self.hull_gate = RateGate(config['hull_rate'])
+        self.clock = bool(config['publish_clock'])
+        for name, (msgtype, qos) in TOPICS.items():
+            if name in ('/clock', '/tf'):
+                if name == '/tf' or self.clock:
+                    self.bag.add_topic(name, msgtype, [qos])
+                continue
+            if name.startswith('/wave_height') and config['wave_height_rate'] <= 0:
+                continue
+            if name == '/hull' and config['hull_rate'] <= 0:
+                continue
+            self.bag.add_topic(self.topic(name), msgtype, [qos])
+        self._info_written = False
+        self._hull_points: Optional[list] = None
+
+    def write(self, state: Any) -> None:
+        bag = self.bag
+        time_ns = nanoseconds(state.time)
+        if self.clock:
+            bag.write('/clock', clock_message(time_ns), time_ns)
+        if self.state_gate.due(state.time):
+            bag.write(self.topic('pose'), pose_message(state, time_ns, self.frame_id), time_ns)
+            bag.write(self.topic('twist'), twist_message(state), time_ns)
+            bag.write(self.topic('odom'), odometry_message(
+                state, time_ns, self.frame_id, self.child_frame_id), time_ns)
+            bag.write(self.topic('wrench'), wrench_message(state, time_ns, self.frame_id),
+                      time_ns)
+            bag.write('/tf', tf_message(state, time_ns, self.frame_id, self.child_frame_id),
+                      time_ns)
+        if self.grid_gate.due(state.time):
+            ocean = self.sim.ocean
+            if not self._info_written:
+                bag.write(self.topic('wave_height/info'), grid_info_message(
+                    ocean.grid_size, ocean.patch_size, ocean.sea_level, time_ns), time_ns)
+                self._info_written = True
+            grid = self.sim.wave_height_grid(state.time)
+            bag.write(self.topic('wave_height'), grid_message(grid, time_ns, self.frame_id),
+                      time_ns)
+        if self.hull_gate.due(state.time):
+            if self._hull_points is None:
+                self._hull_points = hull_points(self.sim.hull)
+            bag.write(self.topic('hull'), hull_message(self._hull_points, state, time_ns,
+                                                       self.frame_id), time_ns)
+
+    def close(self) -> None:
+        if self.bag is not None:
+            self.bag.close()
+            self.bag = None

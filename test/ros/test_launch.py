@@ -1,0 +1,80 @@
+"""launch/ship_sim.launch.py: started with ``launch`` where launch_ros and an installed ship_sim
+exist (a colcon workspace), skipped cleanly elsewhere (the ros-jazzy-* wheels have no launch).
+
+The launch file runs in its own process (a LaunchService), on an isolated domain; a client
+here waits for the namespaced pose, then Ctrl-C must stop everything cleanly.
+"""
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+from geometry_msgs.msg import PoseStamped
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+from ship_sim.ros.node import STATE_QOS
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LAUNCH_FILE = ROOT / 'launch' / 'ship_sim.launch.py'
+
+
+def _require_launch():
+    pytest.importorskip('launch_ros')
+    # The repo's launch/ folder is importable as a namespace package: ask for the real one.
+    launch = pytest.importorskip('launch')
+    if not hasattr(launch, 'LaunchService'):
+        pytest.skip('the launch package is not installed')
+    packages = pytest.importorskip('ament_index_python.packages')
+    try:
+        packages.get_package_share_directory('ship_sim')
+    except packages.PackageNotFoundError:
+        pytest.skip('ship_sim is not installed in an ament workspace (colcon build)')
+
+
+def test_launch_file_starts_a_namespaced_node(ros_domain, ros_context):
+    _require_launch()
+    script = textwrap.dedent(f'''
+        import sys
+        from launch import LaunchDescription, LaunchService
+        from launch.actions import IncludeLaunchDescription
+        from launch.launch_description_sources import PythonLaunchDescriptionSource
+        arguments = {{'namespace': 'launched', 'params_files': 'torus.yaml,sea_flat.yaml',
+                      'use_sim_time': 'true'}}
+        service = LaunchService()
+        service.include_launch_description(LaunchDescription([IncludeLaunchDescription(
+            PythonLaunchDescriptionSource({str(LAUNCH_FILE)!r}),
+            launch_arguments=arguments.items())]))
+        sys.exit(service.run())
+    ''')
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    process = subprocess.Popen([sys.executable, '-c', script], env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    client = rclpy.create_node('launch_client', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(client)
+    poses = []
+    client.create_subscription(PoseStamped, '/launched/pose', poses.append, STATE_QOS)
+    try:
+        end = time.monotonic() + 120.0
+        while not poses and time.monotonic() < end and process.poll() is None:
+            executor.spin_once(timeout_sec=0.1)
+        assert poses, 'no pose on /launched/pose'
+        assert poses[-1].header.frame_id == 'world'
+    finally:
+        executor.remove_node(client)
+        client.destroy_node()
+        executor.shutdown()
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+        try:
+            output, _ = process.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            output, _ = process.communicate()
+    assert process.returncode == 0, output

@@ -1,0 +1,245 @@
+"""End to end: the ``ship_sim_node`` console script as a process, a client here over DDS.
+
+The node runs in its own process on an isolated domain (ROS_DOMAIN_ID from domain_coordinator,
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), configured with params files and ``-p`` overrides;
+the client receives every state topic, the wave grid and /clock, drives the ship 10 m with a
+target, is refused a bad parameter, pauses, resets, and finally stops the node with Ctrl-C.
+"""
+import math
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+from geometry_msgs.msg import PoseStamped, Twist, WrenchStamped
+from nav_msgs.msg import MapMetaData, Odometry
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
+from rcl_interfaces.srv import GetParameters, SetParameters
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Image
+from std_srvs.srv import SetBool, Trigger
+
+from ship_sim.ros.node import LATCHED_QOS, STATE_QOS, TARGET_QOS
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def node_command():
+    script = pathlib.Path(sys.executable).parent / 'ship_sim_node'
+    if script.exists():
+        return [str(script)]
+    return [sys.executable, '-m', 'ship_sim.ros.node']  # pragma: no cover - no console script
+
+
+def seconds(stamp):
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def spin_until(executor, predicate, timeout):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        executor.spin_once(timeout_sec=0.05)
+    return bool(predicate())
+
+
+def spin_for(executor, duration):
+    end = time.monotonic() + duration
+    while time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+
+
+def call(executor, client, request, timeout=30.0):
+    assert client.wait_for_service(timeout_sec=timeout), client.srv_name
+    future = client.call_async(request)
+    assert spin_until(executor, future.done, timeout), client.srv_name
+    return future.result()
+
+
+def double(name, value):
+    return ParameterMsg(name=name, value=ParameterValue(
+        type=ParameterType.PARAMETER_DOUBLE, double_value=value))
+
+
+def integer(name, value):
+    return ParameterMsg(name=name, value=ParameterValue(
+        type=ParameterType.PARAMETER_INTEGER, integer_value=value))
+
+
+@pytest.fixture
+def node_process(ros_domain, tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    command = node_command() + [
+        '--ros-args',
+        '--params-file', str(ROOT / 'config' / 'torus.yaml'),
+        '--params-file', str(ROOT / 'config' / 'sea_mild.yaml'),
+        '-p', 'ocean.grid_size:=64', '-p', 'solver.substeps:=20',
+        '-p', 'density:=1020',                     # an integer for a double: accepted
+        '-p', 'pid.enabled:=true', '-p', 'pid.mass_normalized:=true',
+        '-p', 'pid.kp:=[4.0, 4.0, 0.0]', '-p', 'pid.kd:=[4.0, 4.0, 0.0]',
+        '-p', 'real_time_factor:=3.0', '-p', 'wave_height_rate:=5.0',
+        '-p', 'status_period:=1.0']
+    log = open(tmp_path / 'node.log', 'w+')
+    process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log,
+                               stderr=subprocess.STDOUT)
+    try:
+        yield process, log
+    finally:
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        log.close()
+
+
+def test_console_script_over_dds(node_process, ros_context):
+    process, log = node_process
+    client = rclpy.create_node('e2e_client', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(client)
+    latest = {}
+
+    def keep(name):
+        def callback(msg):
+            latest[name] = msg
+        return callback
+    for msg_type, topic in ((PoseStamped, 'pose'), (Twist, 'twist'), (Odometry, 'odom'),
+                            (WrenchStamped, 'wrench'), (Image, 'wave_height')):
+        client.create_subscription(msg_type, topic, keep(topic), STATE_QOS)
+    client.create_subscription(MapMetaData, 'wave_height/info', keep('info'), LATCHED_QOS)
+    # /clock as rclpy's own TimeSource subscribes to it (best effort, depth 1).
+    client.create_subscription(Clock, '/clock', keep('clock'),
+                               QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+    target_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+    set_parameters = client.create_client(SetParameters, '/ship_sim/set_parameters')
+    get_parameters = client.create_client(GetParameters, '/ship_sim/get_parameters')
+    set_paused = client.create_client(SetBool, '/ship_sim/set_paused')
+    reset = client.create_client(Trigger, '/ship_sim/reset')
+
+    def output():
+        log.flush()
+        log.seek(0)
+        return log.read()
+    try:
+        wanted = {'pose', 'twist', 'odom', 'wrench', 'wave_height', 'info', 'clock'}
+        assert spin_until(executor, lambda: wanted <= set(latest) or process.poll() is not None,
+                          150.0), f'missing {wanted - set(latest)}:\n{output()}'
+        assert process.poll() is None, output()
+
+        # --- what arrives --------------------------------------------------------------------
+        pose, odom, grid, info = latest['pose'], latest['odom'], latest['wave_height'], \
+            latest['info']
+        assert pose.header.frame_id == 'world' and odom.header.frame_id == 'world'
+        assert odom.child_frame_id == 'base_link'
+        assert (grid.width, grid.height, grid.encoding) == (64, 64, '32FC1')
+        assert len(grid.data) == 64 * 64 * 4 and (info.width, info.height) == (64, 64)
+        assert info.resolution == pytest.approx(400.0 / 64)
+        assert all(math.isfinite(v) for v in (pose.pose.position.x, pose.pose.position.z))
+        assert abs(latest['wrench'].wrench.force.z) > 0.0
+        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.2, 240.0)
+
+        # --- a refused parameter, then an accepted one --------------------------------------
+        refused = call(executor, set_parameters, SetParameters.Request(parameters=[
+            double('density', -5.0), integer('ocean.seed', 9)]))
+        assert [r.successful for r in refused.results] == [False, False]
+        assert all(r.reason for r in refused.results)
+        accepted = call(executor, set_parameters, SetParameters.Request(
+            parameters=[double('damping.angular', 0.001)]))
+        assert accepted.results[0].successful
+        values = call(executor, get_parameters, GetParameters.Request(
+            names=['density', 'damping.angular', 'ocean.seed'])).values
+        assert [values[0].double_value, values[1].double_value, values[2].integer_value] == \
+            [1020.0, 0.001, 1]
+
+        # --- a target 10 m away: the ship gets there -----------------------------------------
+        start = latest['pose'].pose.position
+        goal = np.array([start.x + 10.0, start.y, start.z])
+        target = PoseStamped()
+        target.header.frame_id = 'world'
+        target.pose.position.x, target.pose.position.y, target.pose.position.z = goal
+        target.pose.orientation.w = 1.0
+
+        def arrived():
+            target_pub.publish(target)
+            p = latest['pose'].pose.position
+            return math.hypot(p.x - goal[0], p.y - goal[1]) < 0.5
+        assert spin_until(executor, arrived, 240.0), output()
+
+        # --- pause stops simulated time --------------------------------------------------------
+        assert call(executor, set_paused, SetBool.Request(data=True)).success
+        spin_for(executor, 0.5)
+        paused_at = seconds(latest['clock'].clock)
+        pose_at = seconds(latest['pose'].header.stamp)
+        spin_for(executor, 1.5)
+        assert seconds(latest['clock'].clock) == paused_at
+        assert seconds(latest['pose'].header.stamp) == pose_at
+
+        # --- reset returns the ship (and time) to the start ------------------------------------
+        assert call(executor, reset, Trigger.Request()).success
+        assert spin_until(executor, lambda: seconds(latest['pose'].header.stamp) == 0.0, 240.0)
+        p = latest['pose'].pose.position
+        assert (p.x, p.y, p.z) == (0.0, 0.0, 0.0)      # torus.yaml's initial position
+        assert call(executor, set_paused, SetBool.Request(data=False)).success
+        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.5, 240.0)
+    finally:
+        executor.remove_node(client)
+        client.destroy_node()
+        executor.shutdown()
+
+    # --- Ctrl-C: a clean exit -----------------------------------------------------------------
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=30) == 0, output()
+    text = output()
+    assert 'rtf = ' in text and 'Traceback' not in text, text
+
+
+def test_console_script_refuses_a_bad_configuration(ros_domain):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    result = subprocess.run(
+        node_command() + ['--ros-args', '-p', 'ocean.grid_size:=100', '-p', 'densty:=1000.0'],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "'densty'" in result.stderr                        # a typo is named
+    errors = [line for line in result.stderr.splitlines() if 'error:' in line]
+    assert errors == ["ship_sim_node: error: parameter 'ocean.grid_size' expects a power of "
+                      'two, got 100.'], result.stderr
+    assert 'Traceback' not in result.stderr
+
+
+def test_console_script_exits_cleanly_on_external_shutdown(ros_domain, tmp_path):
+    """SIGTERM (what a launch system or ``kill`` sends) shuts rclpy down: exit 0, no traceback."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    log_path = tmp_path / 'node.log'
+    with open(log_path, 'w') as log:
+        process = subprocess.Popen(
+            node_command() + ['--ros-args', '-p', 'ocean.grid_size:=64',
+                              '-p', 'solver.substeps:=20', '-p', 'status_period:=0.5'],
+            cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            end = time.monotonic() + 120.0
+            while ('rtf = ' not in log_path.read_text() and process.poll() is None
+                   and time.monotonic() < end):
+                time.sleep(0.1)
+            assert process.poll() is None, log_path.read_text()
+            assert 'rtf = ' in log_path.read_text()   # running: it printed a status line
+            process.send_signal(signal.SIGTERM)
+            assert process.wait(timeout=30) == 0, log_path.read_text()
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+    assert 'Traceback' not in log_path.read_text(), log_path.read_text()
