@@ -2,7 +2,7 @@
 # and seed -> identical wave grids at equal stamps, no traffic between ships), then its own
 # section by fully qualified node name.  Start the nodes in namespaces ship1..ship3:
 #   ship_sim_node --ros-args -r __ns:=/ship1 --params-file config/fleet.yaml
-# or compose them in one process (README "Composing ships in one process").  Only ship1
+# or compose them in one process (docs/ros.md, "Composing ships in one process").  Only ship1
 # publishes /clock: several publishers of one clock would interleave slightly different times.
 /**:
   ros__parameters:

@@ -1,14 +1,17 @@
-"""Wave spectra and directional spreading for the FFT ocean (thesis §2.2, eq. 2.15).
+"""Omnidirectional wave spectra for the FFT ocean (thesis §2.2, eq. 2.15).
 
-Conventions (``docs/physics.md``): ``S(omega)`` is the one-sided omnidirectional variance
-density in m^2 s/rad, ``m0 = integral S d omega`` and ``Hs = 4 sqrt(m0)``; ``S(f) = 2 pi S(omega)``
-in m^2/Hz.  A spreading function ``D(theta, omega)`` (1/rad) integrates to 1 over
-``theta`` in [-pi, pi), ``theta`` measured from the direction the wind blows *to*.  The 2-D
-wavenumber spectrum the height field needs is ``Psi(k) = S(omega) D(theta) (d omega/dk) / k``.
+Conventions: ``S(omega)`` is the one-sided omnidirectional variance density in m^2 s/rad at
+the angular frequency ``omega`` (rad/s), ``m0 = integral S d omega`` is the variance of the
+surface elevation and ``Hs = 4 sqrt(m0)``; ``S(f) = 2 pi S(omega)`` in m^2/Hz.  A
+directional spreading ``D(theta, omega)`` (1/rad, :mod:`ship_sim.ocean.spreading`)
+integrates to 1 over ``theta`` in [-pi, pi), ``theta`` measured from the direction the wind
+blows *to*.  With ``omega(k)`` from :mod:`ship_sim.ocean.dispersion`, the 2-D wavenumber
+spectrum the height field needs is ``Psi(k) = S(omega) D(theta) (d omega/dk) / k`` (m^4; its
+integral over the wavenumber plane is m0).
 
 Each spectrum class validates its parameters on construction and holds one formula;
-:func:`spectrum_from_config` and :func:`spreading_from_config` build them from the parameter
-table (``gravity``, ``ocean.*``).
+:func:`spectrum_from_config` builds the one the parameter table asks for (``gravity``,
+``ocean.*``).
 """
 from __future__ import annotations
 
@@ -20,8 +23,8 @@ from typing import Any, Mapping, Optional
 import numpy as np
 from scipy import integrate, optimize, special
 
-from ship_sim.config import consistency_check
 from ship_sim.errors import ParameterError
+from ship_sim.ocean.dispersion import finite_frequencies, wavenumber
 
 #: Pierson-Moskowitz / Phillips constant alpha (Phillips 1958).
 PHILLIPS_ALPHA = 8.1e-3
@@ -32,64 +35,13 @@ PM_BETA = 0.74
 U195_PER_U10 = 1.026
 
 
-def _positive(name: str, value: float, allow_zero: bool = False) -> float:
+def positive_parameter(name: str, value: float, allow_zero: bool = False) -> float:
+    """``value`` as a float if finite and > 0 (>= 0 with ``allow_zero``), else ParameterError."""
     value = float(value)
     if not math.isfinite(value) or value < 0.0 or (value == 0.0 and not allow_zero):
         bound = '>= 0' if allow_zero else '> 0'
         raise ParameterError(f'{name} expects a finite value {bound}, got {value:g}.')
     return value
-
-
-def _omega_array(omega: Any) -> np.ndarray:
-    w = np.asarray(omega, dtype=np.float64)
-    if not np.all(np.isfinite(w)):
-        raise ParameterError('omega expects finite angular frequencies in rad/s.')
-    return w
-
-
-# --- dispersion --------------------------------------------------------------------------------
-def wavenumber(omega: Any, depth: float = 0.0, gravity: float = 9.8) -> np.ndarray:
-    """Wavenumber k (rad/m) of angular frequency ``omega`` (rad/s).
-
-    Solves ``omega^2 = g k tanh(k h)`` (linear dispersion); ``depth`` 0 means deep water,
-    ``k = omega^2 / g``.  Guo (2002) explicit start, then Newton to machine precision.
-    """
-    w = np.abs(_omega_array(omega))
-    k_deep = w * w / gravity
-    if depth <= 0.0:
-        return k_deep
-    x = w * math.sqrt(depth / gravity)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        kh = x * x * (1.0 - np.exp(-x ** 2.5)) ** -0.4   # Guo (2002), eq. 13
-        kh = np.where(x > 0.0, kh, 0.0)
-        for _ in range(8):
-            t = np.tanh(kh)
-            f = kh * t - x * x
-            fp = t + kh * (1.0 - t * t)
-            kh = np.where(fp > 0.0, kh - f / np.where(fp > 0.0, fp, 1.0), kh)
-    return kh / depth
-
-
-def angular_frequency(k: Any, depth: float = 0.0, gravity: float = 9.8) -> np.ndarray:
-    """Angular frequency omega (rad/s) of wavenumber ``k`` (rad/m): ``omega^2 = g k tanh(k h)``."""
-    k = np.abs(np.asarray(k, dtype=np.float64))
-    if depth <= 0.0:
-        return np.sqrt(gravity * k)
-    return np.sqrt(gravity * k * np.tanh(k * depth))
-
-
-def group_velocity(k: Any, depth: float = 0.0, gravity: float = 9.8) -> np.ndarray:
-    """d omega / d k (m/s): ``(omega / 2k) (1 + 2kh / sinh 2kh)``; deep water ``g / (2 omega)``."""
-    k = np.abs(np.asarray(k, dtype=np.float64))
-    w = angular_frequency(k, depth, gravity)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        if depth <= 0.0:
-            cg = 0.5 * w / k
-        else:
-            x = np.minimum(2.0 * k * depth, 700.0)
-            ratio = np.where(x > 0.0, x / np.sinh(np.where(x > 0.0, x, 1.0)), 1.0)
-            cg = 0.5 * w / k * (1.0 + ratio)
-    return np.where(k > 0.0, cg, 0.0)
 
 
 def kitaigorodskii_factor(omega: Any, depth: float, gravity: float = 9.8) -> np.ndarray:
@@ -98,7 +50,7 @@ def kitaigorodskii_factor(omega: Any, depth: float, gravity: float = 9.8) -> np.
     ``Phi(omega, h) = tanh^2(k h) / (1 + 2 k h / sinh(2 k h))`` with ``k`` from the
     finite-depth dispersion relation; 1 in deep water (``depth`` 0).
     """
-    w = _omega_array(omega)
+    w = finite_frequencies(omega)
     if depth <= 0.0:
         return np.ones_like(w)
     kh = wavenumber(w, depth, gravity) * depth
@@ -119,7 +71,7 @@ class Spectrum:
 
     def density(self, omega: Any) -> np.ndarray:
         """S(omega) in m^2 s/rad at angular frequencies ``omega`` (rad/s); 0 for omega <= 0."""
-        w = _omega_array(omega)
+        w = finite_frequencies(omega)
         out = np.zeros(w.shape)
         pos = w > 0.0
         if np.any(pos):
@@ -173,7 +125,7 @@ class Spectrum:
 
     def rescaled(self, hs: float) -> 'Spectrum':
         """This spectrum times a constant so that 4 sqrt(m0) equals ``hs`` (m) exactly."""
-        hs = _positive('ocean.significant_wave_height', hs, allow_zero=True)
+        hs = positive_parameter('ocean.significant_wave_height', hs, allow_zero=True)
         if not math.isfinite(self.peak_frequency):
             if hs == 0.0:
                 return self
@@ -195,7 +147,7 @@ class ScaledSpectrum(Spectrum):
         return self.base.name
 
     def __post_init__(self) -> None:
-        _positive('ocean.significant_wave_height', self.hs)
+        positive_parameter('ocean.significant_wave_height', self.hs)
 
     @functools.cached_property
     def factor(self) -> float:
@@ -237,9 +189,9 @@ class Phillips(Spectrum):
     r"""Phillips spectrum (thesis 2.15; Tessendorf 2001, eq. 40) in omnidirectional form.
 
     The thesis' 2-D spectrum ``P_h(k) = A exp(-1/(k L_w)^2) / k^4 |k^ . w^|^2`` with
-    ``L_w = V^2/g`` and ``A = alpha pi / L^2`` (``physics.md``) is, as a continuous variance
-    spectrum, ``Psi(k) = alpha/(2 pi) exp(-1/(k L_w)^2) k^-4 cos^2 theta``.  Integrating over
-    direction and changing variable with deep-water ``omega^2 = g k`` gives
+    ``L_w = V^2/g`` and ``A = alpha pi / L^2`` (:func:`phillips_amplitude`) is, as a
+    continuous variance spectrum, ``Psi(k) = alpha/(2 pi) exp(-1/(k L_w)^2) k^-4 cos^2 theta``.
+    Integrating over direction and changing variable with deep-water ``omega^2 = g k`` gives
 
     .. math:: S(\omega) = \alpha g^2 \omega^{-5} \exp(-(g / (V \omega))^4),
 
@@ -262,9 +214,9 @@ class Phillips(Spectrum):
     name = 'phillips'
 
     def __post_init__(self) -> None:
-        _positive('ocean.phillips_alpha', self.alpha, allow_zero=True)
-        _positive('ocean.wind_speed', self.wind_speed, allow_zero=True)
-        _positive('gravity', self.gravity)
+        positive_parameter('ocean.phillips_alpha', self.alpha, allow_zero=True)
+        positive_parameter('ocean.wind_speed', self.wind_speed, allow_zero=True)
+        positive_parameter('gravity', self.gravity)
 
     def _density(self, w: np.ndarray) -> np.ndarray:
         if self.wind_speed == 0.0:
@@ -319,22 +271,22 @@ class PiersonMoskowitz(Spectrum):
     name = 'pierson_moskowitz'
 
     def __post_init__(self) -> None:
-        _positive('Pierson-Moskowitz alpha', self.alpha, allow_zero=True)
-        _positive('Pierson-Moskowitz peak frequency', self.omega_p)
-        _positive('gravity', self.gravity)
+        positive_parameter('Pierson-Moskowitz alpha', self.alpha, allow_zero=True)
+        positive_parameter('Pierson-Moskowitz peak frequency', self.omega_p)
+        positive_parameter('gravity', self.gravity)
 
     @classmethod
     def from_wind(cls, wind_speed_19_5: float, gravity: float = 9.8,
                   alpha: float = PHILLIPS_ALPHA, beta: float = PM_BETA) -> 'PiersonMoskowitz':
         """Fully developed sea for the wind speed 19.5 m above the sea (m/s)."""
-        u = _positive('ocean.wind_speed', wind_speed_19_5)
+        u = positive_parameter('ocean.wind_speed', wind_speed_19_5)
         return cls(alpha, (0.8 * beta) ** 0.25 * gravity / u, gravity)
 
     @classmethod
     def from_hs_tp(cls, hs: float, tp: float, gravity: float = 9.8) -> 'PiersonMoskowitz':
         """H_s (m) and peak period T_p (s): ``alpha g^2 = (5/16) H_s^2 omega_p^4``."""
-        hs = _positive('ocean.significant_wave_height', hs, allow_zero=True)
-        wp = 2.0 * math.pi / _positive('ocean.peak_period', tp)
+        hs = positive_parameter('ocean.significant_wave_height', hs, allow_zero=True)
+        wp = 2.0 * math.pi / positive_parameter('ocean.peak_period', tp)
         return cls(5.0 / 16.0 * hs * hs * wp ** 4 / gravity ** 2, wp, gravity)
 
     def _density(self, w: np.ndarray) -> np.ndarray:
@@ -370,19 +322,19 @@ class Jonswap(Spectrum):
     name = 'jonswap'
 
     def __post_init__(self) -> None:
-        _positive('JONSWAP alpha', self.alpha, allow_zero=True)
-        _positive('JONSWAP peak frequency', self.omega_p)
+        positive_parameter('JONSWAP alpha', self.alpha, allow_zero=True)
+        positive_parameter('JONSWAP peak frequency', self.omega_p)
         if not 1.0 <= self.gamma <= 20.0:
             raise ParameterError(f'ocean.jonswap_gamma expects 1 to 20, got {self.gamma:g}.')
-        _positive('gravity', self.gravity)
-        _positive('JONSWAP sigma_a', self.sigma_a)
-        _positive('JONSWAP sigma_b', self.sigma_b)
+        positive_parameter('gravity', self.gravity)
+        positive_parameter('JONSWAP sigma_a', self.sigma_a)
+        positive_parameter('JONSWAP sigma_b', self.sigma_b)
 
     @staticmethod
     def fetch_law(wind_speed: float, fetch: float, gravity: float = 9.8) -> tuple[float, float]:
         """(alpha, omega_p in rad/s) of a fetch-limited sea: U_10 in m/s, fetch in m."""
-        u = _positive('ocean.wind_speed', wind_speed)
-        f = _positive('ocean.fetch', fetch)
+        u = positive_parameter('ocean.wind_speed', wind_speed)
+        f = positive_parameter('ocean.fetch', fetch)
         chi = gravity * f / u ** 2
         return 0.076 * chi ** -0.22, 22.0 * (gravity ** 2 / (u * f)) ** (1.0 / 3.0)
 
@@ -397,8 +349,8 @@ class Jonswap(Spectrum):
     def from_hs_tp(cls, hs: float, tp: float, gravity: float = 9.8,
                    gamma: float = 3.3) -> 'Jonswap':
         """H_s (m) and peak period (s); alpha from the numerical m0 of the shape."""
-        hs = _positive('ocean.significant_wave_height', hs, allow_zero=True)
-        wp = 2.0 * math.pi / _positive('ocean.peak_period', tp)
+        hs = positive_parameter('ocean.significant_wave_height', hs, allow_zero=True)
+        wp = 2.0 * math.pi / positive_parameter('ocean.peak_period', tp)
         unit = cls(1.0, wp, gamma, gravity)
         return cls((hs / 4.0) ** 2 / unit.m0, wp, gamma, gravity)
 
@@ -427,7 +379,7 @@ class TMA(Spectrum):
     name = 'tma'
 
     def __post_init__(self) -> None:
-        _positive('ocean.depth', self.depth, allow_zero=True)
+        positive_parameter('ocean.depth', self.depth, allow_zero=True)
 
     def _density(self, w: np.ndarray) -> np.ndarray:
         phi = kitaigorodskii_factor(w, self.depth, self.jonswap.gravity)
@@ -459,12 +411,12 @@ class OchiHubble(Spectrum):
                                    ('wm1', self.wm1, False), ('wm2', self.wm2, False),
                                    ('lambda1', self.lambda1, False),
                                    ('lambda2', self.lambda2, False)):
-            _positive(f'ocean.ochi_parameters {label}', value, allow_zero=zero)
+            positive_parameter(f'ocean.ochi_parameters {label}', value, allow_zero=zero)
 
     @classmethod
     def from_hs(cls, hs: float) -> 'OchiHubble':
         """Most-probable spectrum for significant wave height ``hs`` (m)."""
-        hs = _positive('ocean.significant_wave_height', hs, allow_zero=True)
+        hs = positive_parameter('ocean.significant_wave_height', hs, allow_zero=True)
         return cls(0.84 * hs, 0.54 * hs, 0.70 * math.exp(-0.046 * hs),
                    1.15 * math.exp(-0.039 * hs), 3.00, 1.54 * math.exp(-0.062 * hs))
 
@@ -483,154 +435,6 @@ class OchiHubble(Spectrum):
     @functools.cached_property
     def m0(self) -> float:
         return (self.hs1 ** 2 + self.hs2 ** 2) / 16.0
-
-
-# --- directional spreading -------------------------------------------------------------------
-def _wrap(theta: Any) -> np.ndarray:
-    """Angle wrapped to [-pi, pi)."""
-    t = np.asarray(theta, dtype=np.float64)
-    return (t + math.pi) % (2.0 * math.pi) - math.pi
-
-
-class Spreading:
-    """Directional spreading D(theta, omega) in 1/rad, theta relative to the wind direction.
-
-    ``resolution`` is the angular width (rad) a grid mode stands for; only the
-    unidirectional spreading (a delta) uses it.
-    """
-
-    name = 'spreading'
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        raise NotImplementedError
-
-    def __call__(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        return self.density(theta, omega, resolution)
-
-
-def cos2s_normalisation(s: Any) -> np.ndarray:
-    """Q(s) = Gamma(s+1) / (2 sqrt(pi) Gamma(s+1/2)) making ``Q |cos(theta/2)|^2s`` unit."""
-    s = np.asarray(s, dtype=np.float64)
-    return np.exp(special.gammaln(s + 1.0) - special.gammaln(s + 0.5)) / (2.0 * math.sqrt(math.pi))
-
-
-def _cos2s(theta: np.ndarray, s: Any) -> np.ndarray:
-    c = np.abs(np.cos(0.5 * _wrap(theta)))
-    with np.errstate(divide='ignore'):
-        return cos2s_normalisation(s) * np.exp(2.0 * s * np.log(c))
-
-
-@dataclass(frozen=True, eq=False)
-class Unidirectional(Spreading):
-    """No spreading (long-crested sea): a delta at theta = 0.
-
-    On a grid the delta becomes a hat ``max(0, 1 - |theta|/r) / r`` of half-width r =
-    ``resolution`` (the angle between neighbouring modes): it integrates to 1, and its
-    samples at any spacing r sum to exactly 1/r (a partition of unity), so a row of modes
-    along the wind gets the whole energy wherever it falls.
-    """
-
-    name = 'none'
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        if resolution is None:
-            raise ParameterError("ocean.spreading 'none' needs the grid's angular resolution.")
-        theta = _wrap(theta) + 0.0 * np.asarray(omega, dtype=np.float64)
-        res = np.asarray(resolution, dtype=np.float64)
-        safe = np.where(res > 0.0, res, 1.0)
-        return np.where(res > 0.0, np.maximum(0.0, 1.0 - np.abs(theta) / safe) / safe, 0.0)
-
-
-@dataclass(frozen=True, eq=False)
-class Cos2s(Spreading):
-    """cos-2s spreading (Longuet-Higgins et al. 1963): ``Q(s) |cos(theta/2)|^(2s)``."""
-
-    s: float = 10.0
-    name = 'cos2s'
-
-    def __post_init__(self) -> None:
-        _positive('ocean.spreading_exponent', self.s, allow_zero=True)
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        theta = np.asarray(theta, dtype=np.float64) + 0.0 * np.asarray(omega, dtype=np.float64)
-        return _cos2s(theta, self.s)
-
-
-@dataclass(frozen=True, eq=False)
-class Mitsuyasu(Spreading):
-    """Mitsuyasu et al. (1975) cos-2s spreading with frequency-dependent s.
-
-    ``s = s_p (omega/omega_p)^5`` for omega <= omega_p, ``s_p (omega/omega_p)^-2.5`` above,
-    ``s_p = 11.5 (U_10 omega_p / g)^-2.5``.
-    """
-
-    omega_p: float = 1.0
-    wind_speed: float = 10.0
-    gravity: float = 9.8
-    name = 'mitsuyasu'
-
-    def __post_init__(self) -> None:
-        _positive('spreading peak frequency', self.omega_p)
-        _positive('ocean.wind_speed', self.wind_speed)
-        _positive('gravity', self.gravity)
-
-    @property
-    def s_peak(self) -> float:
-        return 11.5 * (self.wind_speed * self.omega_p / self.gravity) ** -2.5
-
-    def exponent(self, omega: Any) -> np.ndarray:
-        """s(omega) (dimensionless)."""
-        r = np.abs(np.asarray(omega, dtype=np.float64)) / self.omega_p
-        with np.errstate(divide='ignore'):
-            return self.s_peak * np.where(r <= 1.0, r ** 5, r ** -2.5)
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        return _cos2s(np.asarray(theta, dtype=np.float64), self.exponent(omega))
-
-
-@dataclass(frozen=True, eq=False)
-class DonelanBanner(Spreading):
-    """Donelan, Hamilton & Hui (1985) sech^2 spreading with Banner's (1990) high-frequency beta.
-
-    ``D = beta sech^2(beta theta) / (2 tanh(beta pi))`` with ``beta = 2.61 r^1.3``
-    (r = omega/omega_p < 0.95; r < 0.56 uses r = 0.56), ``2.28 r^-0.65`` (0.95 <= r < 1.6),
-    ``10^(-0.4 + 0.8393 exp(-0.567 ln r^2))`` (r >= 1.6).  The tanh factor makes the
-    integral over [-pi, pi) exactly 1 (the published form integrates to tanh(beta pi)).
-    """
-
-    omega_p: float = 1.0
-    name = 'donelan_banner'
-
-    def __post_init__(self) -> None:
-        _positive('spreading peak frequency', self.omega_p)
-
-    def beta(self, omega: Any) -> np.ndarray:
-        r = np.abs(np.asarray(omega, dtype=np.float64)) / self.omega_p
-        low = 2.61 * np.maximum(r, 0.56) ** 1.3
-        with np.errstate(divide='ignore'):
-            mid = 2.28 * r ** -0.65
-            high = 10.0 ** (-0.4 + 0.8393 * np.exp(-0.567 * np.log(np.maximum(r, 1.6) ** 2)))
-        return np.where(r < 0.95, low, np.where(r < 1.6, mid, high))
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        b = self.beta(omega)
-        theta = _wrap(theta)
-        return b / (2.0 * np.tanh(b * math.pi) * np.cosh(b * theta) ** 2)
-
-
-@dataclass(frozen=True, eq=False)
-class TessendorfCos2(Spreading):
-    """Tessendorf's ``|k^ . w^|^2`` factor of thesis (2.15), downwind half, normalised.
-
-    ``D = (2/pi) cos^2 theta`` for ``|theta| < pi/2``, else 0.  Tessendorf's own factor also
-    keeps the upwind half (integral pi, a standing sea); he suggests removing it, as here.
-    """
-
-    name = 'cos2'
-
-    def density(self, theta: Any, omega: Any, resolution: Any = None) -> np.ndarray:
-        theta = _wrap(theta) + 0.0 * np.asarray(omega, dtype=np.float64)
-        return np.where(np.abs(theta) < 0.5 * math.pi, 2.0 / math.pi * np.cos(theta) ** 2, 0.0)
 
 
 # --- from the parameter table ---------------------------------------------------------------
@@ -697,37 +501,6 @@ def spectrum_from_config(values: Mapping[str, Any]) -> Spectrum:
     return spectrum
 
 
-def spreading_from_config(values: Mapping[str, Any],
-                          spectrum: Optional[Spectrum] = None) -> Spreading:
-    """The spreading function the parameters ask for (``spectrum`` gives the peak)."""
-    name = values['ocean.spreading']
-    if name == 'none':
-        return Unidirectional()
-    if name == 'cos2s':
-        return Cos2s(values['ocean.spreading_exponent'])
-    if name == 'cos2':
-        return TessendorfCos2()
-    spectrum = spectrum if spectrum is not None else spectrum_from_config(values)
-    wp = spectrum.peak_frequency
-    if not math.isfinite(wp):
-        wp = 1.0   # flat sea: any peak will do, nothing is spread
-    if name == 'mitsuyasu':
-        u = values['ocean.wind_speed']
-        if u <= 0.0:
-            raise ParameterError("ocean.spreading 'mitsuyasu' needs ocean.wind_speed > 0 "
-                                 "(or choose 'cos2s').")
-        return Mitsuyasu(wp, u, values['gravity'])
-    if name == 'donelan_banner':
-        return DonelanBanner(wp)
-    raise ParameterError(f'ocean.spreading expects one of none, cos2s, mitsuyasu, '
-                         f'donelan_banner, cos2, got {name!r}.')
-
-
-#: The patch must hold this many peak wavelengths, and a peak wavelength this many cells.
-MIN_PEAK_WAVELENGTHS_PER_PATCH = 2.0
-MIN_CELLS_PER_PEAK_WAVELENGTH = 4.0
-
-
 def peak_wavelength(values: Mapping[str, Any], spectrum: Optional[Spectrum] = None) -> float:
     """Wavelength (m) of the spectral peak with the configured depth; NaN for a flat sea."""
     spectrum = spectrum if spectrum is not None else spectrum_from_config(values)
@@ -736,30 +509,3 @@ def peak_wavelength(values: Mapping[str, Any], spectrum: Optional[Spectrum] = No
         return math.nan
     kp = float(wavenumber(wp, values['ocean.depth'], values['gravity']))
     return 2.0 * math.pi / kp
-
-
-@consistency_check
-def _check_patch(values: Mapping[str, Any]) -> Optional[str]:
-    """Refuse a patch too small for, or a grid too coarse for, the spectral peak."""
-    if values['ocean.spectrum'] == 'flat':
-        return None
-    try:
-        spectrum = spectrum_from_config(values)
-        spreading_from_config(values, spectrum)
-    except ParameterError as error:
-        return str(error)
-    lam = peak_wavelength(values, spectrum)
-    if not math.isfinite(lam):
-        return None
-    size, n = values['ocean.patch_size'], values['ocean.grid_size']
-    if size < MIN_PEAK_WAVELENGTHS_PER_PATCH * lam:
-        return (f"parameter 'ocean.patch_size' expects at least "
-                f'{MIN_PEAK_WAVELENGTHS_PER_PATCH:g} peak wavelengths '
-                f'({MIN_PEAK_WAVELENGTHS_PER_PATCH * lam:.4g} m) for this spectrum, '
-                f'got {size:g} m.')
-    if size / n > lam / MIN_CELLS_PER_PEAK_WAVELENGTH:
-        need = int(2 ** math.ceil(math.log2(MIN_CELLS_PER_PEAK_WAVELENGTH * size / lam)))
-        return (f"parameter 'ocean.grid_size' expects at least {need} cells over "
-                f"'ocean.patch_size' {size:g} m to resolve the {lam:.4g} m peak wavelength "
-                f'({MIN_CELLS_PER_PEAK_WAVELENGTH:g} cells per wavelength), got {n}.')
-    return None

@@ -16,6 +16,7 @@ import trimesh
 from ship_sim.config import Config
 from ship_sim.errors import ParameterError
 from ship_sim.hull.builtin import box_mesh, torus_mesh
+from ship_sim.hull.equilibrium import solve_equilibrium
 from ship_sim.hull.hydrostatics import clip_submerged, hull_hydrostatics, hydrostatic_force
 from ship_sim.hull.loading import load_hull
 
@@ -154,8 +155,7 @@ def test_torus_segment_formulas_converge_at_second_order():
 
 def test_thesis_torus_archimedes_and_centroid_error(torus):
     """500 kg at rho = 1020 floats displacing 0.490 m^3 of its (polyhedral) volume."""
-    from ship_sim.hull.equilibrium import find_equilibrium
-    rep = find_equilibrium(torus, density=RHO, gravity=G, force_method='clipped')
+    rep = solve_equilibrium(torus, density=RHO, gravity=G, force_method='clipped')
     assert rep.displaced_volume == pytest.approx(torus.total_mass / RHO, rel=1e-12)
     assert rep.displaced_volume == pytest.approx(0.490, abs=5e-4)
     verts = (torus.vertices - torus.center_of_mass) + rep.position
@@ -167,7 +167,7 @@ def test_thesis_torus_archimedes_and_centroid_error(torus):
     error = cen.force[2] / (torus.total_mass * G) - 1.0
     assert -0.075 < error < -0.04
     # So its own equilibrium sits deeper: measured draft 0.1733 m vs 0.1666 m.
-    own = find_equilibrium(torus, density=RHO, gravity=G, force_method='centroid')
+    own = solve_equilibrium(torus, density=RHO, gravity=G, force_method='centroid')
     assert own.details['clipped_z'] == pytest.approx(rep.position[2], abs=1e-12)
     assert 0.003 < own.draft - rep.draft < 0.012
 

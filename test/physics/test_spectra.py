@@ -9,7 +9,7 @@ from wavespectra.construct import frequency as ws
 
 from ship_sim.config import Config
 from ship_sim.errors import ParameterError
-from ship_sim.ocean import spectra
+from ship_sim.ocean import dispersion, spectra, spreading
 
 
 def quad_m0(spectrum, n=0):
@@ -141,10 +141,10 @@ def test_tma_depth_factor_and_limits():
 def test_dispersion_relation_solved():
     w = np.geomspace(0.01, 20.0, 200)
     for h in (0.5, 10.0, 200.0):
-        k = spectra.wavenumber(w, h, 9.81)
+        k = dispersion.wavenumber(w, h, 9.81)
         np.testing.assert_allclose(9.81 * k * np.tanh(k * h), w ** 2, rtol=1e-12)
-    np.testing.assert_allclose(spectra.wavenumber(w, 0.0, 9.81), w ** 2 / 9.81)
-    np.testing.assert_allclose(spectra.angular_frequency(spectra.wavenumber(w, 7.0), 7.0), w,
+    np.testing.assert_allclose(dispersion.wavenumber(w, 0.0, 9.81), w ** 2 / 9.81)
+    np.testing.assert_allclose(dispersion.angular_frequency(dispersion.wavenumber(w, 7.0), 7.0), w,
                                rtol=1e-12)
 
 
@@ -212,45 +212,46 @@ def test_bad_inputs_refused():
 
 
 # --- spreading ------------------------------------------------------------------------------
-def _integral(spreading, w, resolution=None):
-    f = lambda th: float(spreading.density(th, w, resolution))  # noqa: E731
+def _integral(function, w, resolution=None):
+    f = lambda th: float(function.density(th, w, resolution))  # noqa: E731
     return integrate.quad(f, -math.pi, math.pi, points=[0.0], limit=400, epsabs=1e-12)[0]
 
 
-@pytest.mark.parametrize('spreading', [
-    spectra.Cos2s(1.0), spectra.Cos2s(10.0), spectra.Cos2s(80.0),
-    spectra.Mitsuyasu(0.9, 10.0, 9.81), spectra.DonelanBanner(0.9), spectra.TessendorfCos2()])
-def test_spreading_integrates_to_one(spreading):
+@pytest.mark.parametrize('function', [
+    spreading.Cos2s(1.0), spreading.Cos2s(10.0), spreading.Cos2s(80.0),
+    spreading.Mitsuyasu(0.9, 10.0, 9.81), spreading.DonelanBanner(0.9),
+    spreading.TessendorfCos2()])
+def test_spreading_integrates_to_one(function):
     for w in (0.3, 0.9, 1.3, 4.0):
-        assert _integral(spreading, w) == pytest.approx(1.0, abs=1e-8)
+        assert _integral(function, w) == pytest.approx(1.0, abs=1e-8)
 
 
 def test_unidirectional_integrates_to_one_and_is_narrow():
-    u = spectra.Unidirectional()
+    u = spreading.Unidirectional()
     assert _integral(u, 1.0, 0.05) == pytest.approx(1.0, abs=1e-9)
     assert float(u.density(0.1, 1.0, 0.05)) == 0.0
 
 
 def test_spreading_formulas():
     # cos-2s normalisation Q(s) = Gamma(s+1) / (2 sqrt(pi) Gamma(s+1/2))
-    assert float(spectra.cos2s_normalisation(2.0)) == pytest.approx(
+    assert float(spreading.cos2s_normalisation(2.0)) == pytest.approx(
         math.gamma(3) / (2 * math.sqrt(math.pi) * math.gamma(2.5)))
-    m = spectra.Mitsuyasu(0.9, 10.0, 9.81)
+    m = spreading.Mitsuyasu(0.9, 10.0, 9.81)
     sp = 11.5 * (10.0 * 0.9 / 9.81) ** -2.5
     assert float(m.exponent(0.9)) == pytest.approx(sp)
     assert float(m.exponent(0.45)) == pytest.approx(sp * 0.5 ** 5)
     assert float(m.exponent(1.8)) == pytest.approx(sp * 2.0 ** -2.5)
-    db = spectra.DonelanBanner(1.0)
+    db = spreading.DonelanBanner(1.0)
     assert float(db.beta(1.0)) == pytest.approx(2.28)
     assert float(db.beta(0.8)) == pytest.approx(2.61 * 0.8 ** 1.3)
     assert float(db.beta(2.0)) == pytest.approx(10 ** (-0.4 + 0.8393 * math.exp(
         -0.567 * math.log(4.0))))
-    assert float(spectra.TessendorfCos2().density(2.0, 1.0)) == 0.0   # upwind removed
+    assert float(spreading.TessendorfCos2().density(2.0, 1.0)) == 0.0   # upwind removed
 
 
 def test_default_spreading_is_directional_downwind():
     cfg = Config()
-    s = spectra.spreading_from_config(cfg)
+    s = spreading.spreading_from_config(cfg)
     assert cfg['ocean.spreading'] == 'mitsuyasu'
     wp = spectra.spectrum_from_config(cfg).peak_frequency
     assert float(s.density(0.0, wp)) > 10 * float(s.density(math.pi - 0.1, wp))

@@ -7,6 +7,9 @@ import pytest
 from ship_sim.config import Config, DEFAULTS, PARAMETERS, read_params_file
 from ship_sim.errors import ParameterError
 
+PATCH_SENTENCE = ("parameter 'ocean.patch_size' expects at least 2 peak wavelengths "
+                  '(121.3 m) for this spectrum, got 1 m.')
+
 
 def test_defaults_are_valid_and_complete():
     config = Config()
@@ -115,3 +118,15 @@ def test_cli_refuses_with_one_sentence():
 def test_defaults_table_matches_declarations():
     for parameter in PARAMETERS:
         assert DEFAULTS[parameter.name] == parameter.coerce(parameter.default)
+
+
+def test_patch_check_runs_without_importing_the_ocean_first():
+    # a fresh interpreter: nothing but ship_sim.config imported before the Config is built
+    result = subprocess.run(
+        [sys.executable, '-c',
+         'from ship_sim.config import Config; '
+         "Config({'ocean.patch_size': 1.0, 'ocean.spectrum': 'jonswap'})"],
+        capture_output=True, text=True)
+    assert result.returncode != 0, 'a 1 m patch for a 121 m JONSWAP peak was accepted'
+    assert result.stderr.strip().splitlines()[-1] == (
+        'ship_sim.errors.ParameterError: ' + PATCH_SENTENCE)

@@ -1,0 +1,194 @@
+"""The parameter table: the one source of truth for names, types, defaults, units and ranges.
+
+The library, the ``ship-sim`` command line, the YAML files in ``config/`` and the ROS 2 node all
+read :data:`PARAMETERS`.  Names are dotted (``ocean.wind_speed``), exactly as they appear as
+ROS 2 parameters; a ROS 2 parameters file nests them (``ocean: {wind_speed: 10.0}``).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ship_sim.config.spec import BOOL, DOUBLE, DOUBLE_ARRAY, INTEGER, ParameterSpec, STRING
+
+
+def _p(name, kind, default, description, unit='', **kw) -> ParameterSpec:
+    return ParameterSpec(name, kind, default, description, unit, **kw)
+
+
+SPECTRA = ('flat', 'phillips', 'pierson_moskowitz', 'jonswap', 'tma', 'ochi')
+SPREADINGS = ('none', 'cos2s', 'mitsuyasu', 'donelan_banner', 'cos2')
+SOLVER_METHODS = ('leapfrog', 'composition4', 'sixth', 'composition6')
+HYDROSTATICS_METHODS = ('centroid', 'clipped')
+ROTATION_METHODS = ('momentum', 'thesis')
+INSTABILITY_ACTIONS = ('hold', 'reset', 'pause')
+
+# The table.  Group by thesis section; keep descriptions one line, units SI.
+PARAMETERS: tuple[ParameterSpec, ...] = (
+    # --- environment ---------------------------------------------------------------------------
+    _p('gravity', DOUBLE, 9.8, 'Gravitational acceleration (the thesis uses 9.8).', 'm/s^2',
+       minimum=0.0, maximum=100.0, exclusive_minimum=True),
+    _p('density', DOUBLE, 1020.0, 'Fluid density rho in the hydrostatic force (thesis 2.19).',
+       'kg/m^3', minimum=0.0, maximum=30000.0, exclusive_minimum=True),
+
+    # --- ocean (thesis 2.2, Tessendorf) --------------------------------------------------------
+    _p('ocean.spectrum', STRING, 'ochi', 'Wave spectrum of the FFT ocean.',
+       choices=SPECTRA, read_only=True),
+    _p('ocean.significant_wave_height', DOUBLE, 0.54,
+       'Rescale the spectrum so 4*sqrt(m0) equals this; 0 = from the physical law.', 'm',
+       minimum=0.0, maximum=30.0, read_only=True),
+    _p('ocean.peak_period', DOUBLE, 0.0,
+       'Peak period for PM/JONSWAP/TMA; 0 = from wind speed and fetch.', 's',
+       minimum=0.0, maximum=60.0, read_only=True),
+    _p('ocean.wind_speed', DOUBLE, 10.0, 'Wind speed (10 m above the sea).', 'm/s',
+       minimum=0.0, maximum=80.0, read_only=True),
+    _p('ocean.wind_direction', DOUBLE, 0.0,
+       'Direction the wind (and the waves) travel to, counter-clockwise from +x.', 'rad',
+       minimum=-2.0 * math.pi, maximum=2.0 * math.pi, read_only=True),
+    _p('ocean.fetch', DOUBLE, 100000.0, 'Fetch for JONSWAP/TMA.', 'm',
+       minimum=0.0, maximum=1.0e7, exclusive_minimum=True, read_only=True),
+    _p('ocean.depth', DOUBLE, 0.0, 'Water depth; 0 = deep water.', 'm',
+       minimum=0.0, maximum=20000.0, read_only=True),
+    _p('ocean.spreading', STRING, 'mitsuyasu', 'Directional spreading function.',
+       choices=SPREADINGS, read_only=True),
+    _p('ocean.spreading_exponent', DOUBLE, 10.0, "Exponent s of the 'cos2s' spreading.", '',
+       minimum=0.0, maximum=1000.0, read_only=True),
+    _p('ocean.jonswap_gamma', DOUBLE, 3.3, 'JONSWAP/TMA peak enhancement factor gamma.', '',
+       minimum=1.0, maximum=20.0, read_only=True),
+    _p('ocean.phillips_alpha', DOUBLE, 8.1e-3,
+       'Phillips constant alpha (thesis 2.15 amplitude A = alpha*pi/L^2).', '',
+       minimum=0.0, maximum=1.0, read_only=True),
+    _p('ocean.ochi_parameters', DOUBLE_ARRAY, (),
+       'Ochi-Hubble [Hs1, Hs2, wm1, wm2, lambda1, lambda2] (m, m, rad/s, rad/s, -, -); '
+       'empty = the most-probable family from significant_wave_height.', '',
+       minimum=0.0, read_only=True),
+    _p('ocean.grid_size', INTEGER, 256, 'FFT grid cells per side N (a power of two).', '',
+       minimum=4, maximum=4096, read_only=True),
+    _p('ocean.patch_size', DOUBLE, 400.0, 'Side L of the periodic ocean patch.', 'm',
+       minimum=0.0, maximum=1.0e6, exclusive_minimum=True, read_only=True),
+    _p('ocean.seed', INTEGER, 1, 'Random seed: with the other ocean parameters it fixes the sea.',
+       '', minimum=0, maximum=2**63 - 1, read_only=True),
+    _p('ocean.sea_level', DOUBLE, 0.0, 'Height of the mean sea surface in the world frame.', 'm',
+       minimum=-1.0e4, maximum=1.0e4, read_only=True),
+    _p('ocean.choppiness', DOUBLE, 0.0,
+       'Choppy-wave horizontal displacement scale lambda (0 = plain height field).', '',
+       minimum=0.0, maximum=2.0, read_only=True),
+
+    # --- hull (thesis 2.1, 2.4, 2.6) -----------------------------------------------------------
+    _p('ship.mesh', STRING, 'builtin:torus',
+       'Simulation mesh: a file trimesh reads, or builtin:torus, builtin:box, builtin:cargo.',
+       read_only=True),
+    _p('ship.render_mesh', STRING, '',
+       "Display mesh moved with the simulated rigid transform; '' = the built-in's own or "
+       'ship.mesh.', read_only=True),
+    _p('ship.scale', DOUBLE, 1.0, 'Scale applied to mesh coordinates (e.g. 0.01 for cm).', '',
+       minimum=0.0, maximum=1.0e6, exclusive_minimum=True, read_only=True),
+    _p('ship.box_size', DOUBLE_ARRAY, (10.0, 4.0, 2.0),
+       'builtin:box length (x), beam (y) and height (z).', 'm', length=3,
+       minimum=0.0, exclusive_minimum=True, read_only=True),
+    _p('ship.mass', DOUBLE, 0.0,
+       "Total mass; 0 = the built-in's nominal mass (torus 500 kg, cargo 1.2e7 kg, box half "
+       'its volume of water).', 'kg', minimum=0.0, read_only=True),
+    _p('ship.weights', STRING, '',
+       "Painted per-vertex weights (thesis 2.21-2.23): '' = the built-in's default painting "
+       "(uniform for files), 'uniform', 'nose_heavy' (builtin:cargo), 'vertex_colors', or a "
+       '.txt/.csv/.npy file with one weight in [0, 1] per vertex.', read_only=True),
+    _p('ship.initial_position', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Initial centre-of-mass position (world).', 'm', length=3, minimum=-1.0e7,
+       maximum=1.0e7, read_only=True),
+    _p('ship.initial_orientation', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Initial roll, pitch, yaw (fixed-axis x-y-z, REP 103).', 'rad', length=3,
+       read_only=True),
+    _p('ship.initial_velocity', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Initial centre-of-mass velocity (world).', 'm/s', length=3, minimum=-1.0e6,
+       maximum=1.0e6, read_only=True),
+    _p('ship.initial_angular_velocity', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Initial angular velocity (world).', 'rad/s', length=3, minimum=-1.0e6,
+       maximum=1.0e6, read_only=True),
+    _p('ship.start_at_equilibrium', BOOL, False,
+       'Place the ship at its calm-water equilibrium (x, y and yaw kept) before starting.',
+       read_only=True),
+
+    # --- hydrostatic force (thesis 2.3) --------------------------------------------------------
+    _p('hydrostatics.method', STRING, 'centroid',
+       "'centroid': -rho g d n A at each submerged centroid (thesis 2.19); 'clipped': "
+       'triangles cut at the waterline with exact per-piece moments.',
+       choices=HYDROSTATICS_METHODS),
+
+    # --- solver (thesis 2.1) -------------------------------------------------------------------
+    _p('solver.method', STRING, 'composition4',
+       "'leapfrog' (2.13, order 2), 'composition4' (2.14, order 4; 'sixth' is the thesis' "
+       "name for it), 'composition6' (order 6).", choices=SOLVER_METHODS),
+    _p('solver.frame_rate', DOUBLE, 20.0, 'Frames per simulated second.', 'Hz',
+       minimum=0.0, maximum=10000.0, exclusive_minimum=True, read_only=True),
+    _p('solver.substeps', INTEGER, 100, 'Solver steps per frame.', '',
+       minimum=1, maximum=100000),
+    _p('solver.rotation', STRING, 'momentum',
+       "'momentum': L += tau dt, omega = I^-1 L (keeps the gyroscopic term); 'thesis': "
+       'omega += I^-1 tau dt (2.5).', choices=ROTATION_METHODS),
+
+    # --- PID controller (thesis 2.5, 3.4, 4.3) -------------------------------------------------
+    _p('pid.enabled', BOOL, False, 'Apply the PID force (2.24) to the centre of mass.'),
+    _p('pid.kp', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Proportional gains per world axis (one number = all axes).', 'N/m (N/m/kg normalised)',
+       length=3, broadcast=True, minimum=0.0),
+    _p('pid.ki', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Integral gains per world axis (one number = all axes).', 'N/(m s)', length=3,
+       broadcast=True, minimum=0.0),
+    _p('pid.kd', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Derivative gains per world axis (one number = all axes).', 'N s/m', length=3,
+       broadcast=True, minimum=0.0),
+    _p('pid.mass_normalized', BOOL, False,
+       'Multiply the gains by the ship mass (gains become accelerations per error).'),
+    _p('pid.target_position', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Target centre-of-mass position (world).', 'm', length=3),
+    _p('pid.target_velocity', DOUBLE_ARRAY, (0.0, 0.0, 0.0),
+       'Target centre-of-mass velocity (world).', 'm/s', length=3),
+    _p('pid.integral_limit', DOUBLE, 0.0,
+       'Anti-windup: clamp each axis of the error integral to +-this; 0 = no limit.', 'm s',
+       minimum=0.0),
+    _p('pid.trajectory_times', DOUBLE_ARRAY, (),
+       'Keyframe times of a target trajectory (increasing); empty = fixed target.', 's',
+       minimum=0.0),
+    _p('pid.trajectory_positions', DOUBLE_ARRAY, (),
+       'Keyframe target positions, x y z per keyframe (linear in between).', 'm'),
+    _p('pid.target_timeout', DOUBLE, 0.0,
+       'Node: drop a topic target not refreshed within this time; 0 = never.', 's',
+       minimum=0.0),
+    _p('pid.heading.enabled', BOOL, False, 'Apply a yaw torque steering the heading.'),
+    _p('pid.heading.kp', DOUBLE, 0.0, 'Heading proportional gain.', 'N m/rad', minimum=0.0),
+    _p('pid.heading.ki', DOUBLE, 0.0, 'Heading integral gain.', 'N m/(rad s)', minimum=0.0),
+    _p('pid.heading.kd', DOUBLE, 0.0, 'Heading derivative gain.', 'N m s/rad', minimum=0.0),
+    _p('pid.heading.target', DOUBLE, 0.0, 'Target yaw, counter-clockwise from +x.', 'rad',
+       minimum=-2.0 * math.pi, maximum=2.0 * math.pi),
+
+    # --- damping (thesis 2.5) ------------------------------------------------------------------
+    _p('damping.angular', DOUBLE, 0.0,
+       'Fraction of omega removed each solver step (thesis: 0.001 is already strong).', '',
+       minimum=0.0, maximum=1.0, exclusive_minimum=False),
+    _p('damping.linear', DOUBLE, 0.0,
+       'Linear velocity damping rate c (v decays as exp(-c t)).', '1/s',
+       minimum=0.0, maximum=1.0e4),
+
+    # --- node and outputs (ROS 2) --------------------------------------------------------------
+    _p('frame_id', STRING, 'world', 'World frame (ENU, REP 103/105).'),
+    _p('child_frame_id', STRING, 'base_link', 'Body frame of the ship (x bow, y port, z up).'),
+    _p('real_time_factor', DOUBLE, 1.0,
+       'Simulated seconds per wall second; 0 = as fast as possible.', '',
+       minimum=0.0, maximum=1000.0),
+    _p('publish_clock', BOOL, True, 'Publish /clock (simulation time).', read_only=True),
+    _p('publish_rate', DOUBLE, 0.0,
+       'Rate of pose/twist/odom/wrench; 0 = every frame.', 'Hz', minimum=0.0, maximum=10000.0),
+    _p('wave_height_rate', DOUBLE, 2.0, 'Rate of the wave_height grid; 0 = never.', 'Hz',
+       minimum=0.0, maximum=1000.0),
+    _p('hull_rate', DOUBLE, 1.0, 'Rate of the hull marker; 0 = never.', 'Hz',
+       minimum=0.0, maximum=1000.0),
+    _p('status_period', DOUBLE, 1.0, 'Seconds between status log lines; 0 = none.', 's',
+       minimum=0.0, maximum=3600.0),
+    _p('on_instability', STRING, 'pause',
+       "What to do when the state becomes non-finite or absurd: 'hold' the last good state, "
+       "'reset', or 'pause'.", choices=INSTABILITY_ACTIONS),
+)
+
+PARAMETERS_BY_NAME: dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}
+DEFAULTS: dict[str, Any] = {p.name: p.coerce(p.default) for p in PARAMETERS}
