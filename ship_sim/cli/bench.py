@@ -1,38 +1,69 @@
-"""``ship-sim bench``: run the benchmark suites in ``ship_sim.benchmarks`` side by side.
+"""``ship-sim bench``: run benchmark suites side by side.
 
-Each suite module defines ``run(config, args) -> None`` and prints what it measured (times
-and ratios measured in the same run); nothing is asserted, since timings on a shared machine
-are noisy.
+A suite is a module of :mod:`ship_sim.benchmarks` (the ROS-free ones: ocean, dynamics) or of
+``ship_sim.ros.benchmarks`` (those that start nodes); the latter package is searched only
+where it exists and rclpy is installed, and is left out quietly otherwise.  Each suite module
+defines ``run(config, args) -> None`` and prints what it measured (times and ratios measured
+in the same run); nothing is asserted, since timings on a shared machine are noisy.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import pkgutil
 
-from ship_sim import benchmarks
 from ship_sim.config import Config
 from ship_sim.errors import ShipSimError
 
+SUITE_PACKAGES = ('ship_sim.benchmarks', 'ship_sim.ros.benchmarks')
+ROS_PACKAGE = 'ship_sim.ros.benchmarks'   # searched only where rclpy is installed
 
-def available_suites() -> list[str]:
-    return sorted(m.name for m in pkgutil.iter_modules(benchmarks.__path__))
+
+def _rclpy_installed() -> bool:
+    # find_spec locates rclpy without importing it (only ship_sim.ros imports rclpy)
+    return importlib.util.find_spec('rclpy') is not None
+
+
+def _suites_in(package: str) -> list[str]:
+    """Module names in ``package``; none when the package does not import."""
+    if package == ROS_PACKAGE and not _rclpy_installed():
+        return []
+    try:
+        module = importlib.import_module(package)
+    except ImportError:
+        return []
+    return [m.name for m in pkgutil.iter_modules(module.__path__) if not m.ispkg]
+
+
+def available_suites() -> dict[str, str]:
+    """Suite name -> module, sorted by name (the first package wins a name in both)."""
+    suites: dict[str, str] = {}
+    for package in SUITE_PACKAGES:
+        for name in _suites_in(package):
+            suites.setdefault(name, f'{package}.{name}')
+    return dict(sorted(suites.items()))
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument('--suite', action='append', default=[], metavar='NAME',
-                        help='Run only this suite (repeatable): ' + ', '.join(available_suites()))
+    parser.add_argument('--suite', action='append', default=[], metavar='NAME[,NAME]',
+                        help='Run only these suites (repeatable, or comma-separated): '
+                             + ', '.join(available_suites())
+                             + f'. The suites of {ROS_PACKAGE} are listed only where that '
+                               'package and rclpy are installed.')
     parser.add_argument('--quick', action='store_true',
                         help='Shorter measurements (smoke test; numbers are noisier).')
 
 
 def run(args: argparse.Namespace, config: Config) -> int:
-    names = args.suite or available_suites()
-    unknown = sorted(set(names) - set(available_suites()))
+    suites = available_suites()
+    names = [n.strip() for text in args.suite for n in text.split(',') if n.strip()]
+    names = names or list(suites)
+    unknown = sorted(set(names) - set(suites))
     if unknown:
-        raise ShipSimError(f"--suite expects one of {', '.join(available_suites())}, "
+        raise ShipSimError(f"--suite expects one of {', '.join(suites)}, "
                            f"got {', '.join(unknown)}.")
     for name in names:
         print(f'== {name} ==', flush=True)
-        importlib.import_module(f'ship_sim.benchmarks.{name}').run(config, args)
+        importlib.import_module(suites[name]).run(config, args)
     return 0

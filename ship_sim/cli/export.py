@@ -9,7 +9,6 @@ import argparse
 from ship_sim.config import Config
 from ship_sim.io import export
 
-HELP = 'Export a run as USD, Houdini/Nuke .chan, CSV or glTF.'
 SUFFIX = {'usd': '.usda', 'chan': '.chan', 'csv': '_transforms.csv', 'gltf': '.glb'}
 
 

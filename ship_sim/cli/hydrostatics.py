@@ -21,7 +21,6 @@ from ship_sim.hull.equilibrium import EquilibriumReport
 from ship_sim.hull.hydrostatics import world_vertices
 from ship_sim.hull.loading import load_hull
 
-HELP = 'Calm-water equilibrium and hydrostatic report of the configured hull.'
 EXPORT_EXTENSIONS = ('.stl', '.obj', '.ply', '.off', '.glb')
 
 

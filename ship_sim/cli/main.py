@@ -1,21 +1,28 @@
-"""The ``ship-sim`` command line: one subcommand per module in ``ship_sim.commands``.
+"""The ``ship-sim`` command line: one subcommand per module of :mod:`ship_sim.cli`.
 
 Every subcommand takes ``--params-file FILE`` (repeatable, ROS 2 parameters YAML) and
 ``--set KEY=VALUE`` (repeatable, VALUE parsed as YAML).  User errors print one sentence and
 exit with status 2; they never print a traceback.
+
+A subcommand module (``ship_sim/cli/NAME.py``) defines ``add_arguments(parser)`` and
+``run(args, config) -> int`` and imports what its run needs at its top (numba, trimesh,
+matplotlib, ... take seconds to import).  So :func:`main` imports only the module of the
+subcommand it was given: ``ship-sim --help`` imports none, ``ship-sim run ...`` only
+``ship_sim.cli.run``.  :func:`build_parser` without arguments imports them all, for the full
+parser (the documentation of every option).
 """
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
-from typing import Optional, Sequence
+from types import ModuleType
+from typing import Iterable, Optional, Sequence
 
 from ship_sim.config import Config
 from ship_sim.errors import ShipSimError
 
-# name -> module in ship_sim.commands; each module defines HELP, add_arguments(parser) and
-# run(args, config) -> int.  Modules are imported only when their subcommand runs.
+# subcommand (= module ship_sim.cli.NAME) -> its one-line help
 COMMANDS = {
     'ocean': 'Evaluate the FFT ocean: spectrum statistics, a height grid.',
     'hydrostatics': 'Calm-water equilibrium and hydrostatic report of the configured hull.',
@@ -28,7 +35,10 @@ COMMANDS = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Optional[Iterable[str]] = None) -> argparse.ArgumentParser:
+    """The ``ship-sim`` parser with every subcommand's options, or (``commands``) only those
+    of the subcommands named; the others are listed with their help line only."""
+    detailed = set(COMMANDS if commands is None else commands)
     parser = argparse.ArgumentParser(
         prog='ship-sim', description='Ships on an FFT ocean: offline runs, reports, exports.')
     sub = parser.add_subparsers(dest='command', metavar='COMMAND', required=True)
@@ -42,13 +52,13 @@ def build_parser() -> argparse.ArgumentParser:
         command.add_argument('--node-name', default='/ship_sim', metavar='FQN',
                              help='Node whose sections of the params files apply '
                                   '(default /ship_sim).')
-        module = _command_module(name, required=False)
+        module = _command_module(name, required=False) if name in detailed else None
         if module is not None:
             module.add_arguments(command)
     return parser
 
 
-def _command_module(name: str, required: bool = True):
+def _command_module(name: str, required: bool = True) -> Optional[ModuleType]:
     try:
         return importlib.import_module(f'ship_sim.cli.{name}')
     except ModuleNotFoundError as error:
@@ -58,8 +68,10 @@ def _command_module(name: str, required: bool = True):
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # ship-sim has no options of its own but --help: the subcommand is the first word
+    requested = [argv[0]] if argv and argv[0] in COMMANDS else []
+    args = build_parser(requested).parse_args(argv)
     try:
         config = Config.load(args.params_file, args.assignments, node_fqn=args.node_name)
         module = _command_module(args.command, required=False)

@@ -21,8 +21,6 @@ from ship_sim.config import Config
 from ship_sim.errors import ParameterError, ShipSimError
 from ship_sim.ocean.surface import OceanSurface
 
-HELP = 'Evaluate the FFT ocean: spectrum statistics, a height grid.'
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--json', action='store_true',

@@ -6,8 +6,6 @@ import sys
 
 from ship_sim.config import Config
 
-HELP = 'Record live ROS 2 topics to an MCAP bag (for installs without rosbag2).'
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('topics', nargs='*', metavar='TOPIC',
@@ -23,6 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, config: Config) -> int:
+    # ship_sim.ros.recorder imports rclpy: loaded only to record (ship-sim works without ROS)
     from ship_sim.ros.recorder import record
 
     def log(text: str) -> None:

@@ -7,8 +7,6 @@ import os
 from ship_sim.config import Config
 from ship_sim.io import render
 
-HELP = 'Render a preview (MP4/GIF/PNG) of a run directory.'
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('run_dir', metavar='RUN_DIR', help='Directory written by ship-sim run.')

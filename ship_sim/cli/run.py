@@ -28,8 +28,6 @@ from ship_sim.io.plots import PlotWriter
 from ship_sim.io.summary import SummaryWriter
 from ship_sim.io.trajectory import ParamsYamlWriter, TrajectoryCsvWriter
 
-HELP = 'Simulate frames offline and write trajectory, parameters and further outputs.'
-
 #: Writer classes, in order.  Append yours (offline outputs) here.
 WRITERS: list[Any] = [TrajectoryCsvWriter, ParamsYamlWriter]
 # Offline outputs: rosbag2 bag DIR/bag (--no-bag), summary.json, motion/forces/track PNGs

@@ -8,19 +8,17 @@ import time
 
 from ship_sim.config import Config
 from ship_sim.errors import ShipSimError
-from ship_sim.experiments import thesis
-
-HELP = "Reproduce the thesis' chapter 3 experiments."
+from ship_sim.experiments.thesis import figures, registry, runner
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--out', required=True, metavar='DIR',
                         help='Output directory (one run directory per experiment, results.csv, '
                              'results.md, report.md, figures).')
-    parser.add_argument('--frames', type=int, default=thesis.FRAMES, metavar='N',
-                        help=f'Frames per run (default {thesis.FRAMES}, the thesis).')
-    parser.add_argument('--substeps', type=int, default=thesis.SUBSTEPS, metavar='S',
-                        help=f'Solver sub-steps per frame (default {thesis.SUBSTEPS}).')
+    parser.add_argument('--frames', type=int, default=registry.FRAMES, metavar='N',
+                        help=f'Frames per run (default {registry.FRAMES}, the thesis).')
+    parser.add_argument('--substeps', type=int, default=registry.SUBSTEPS, metavar='S',
+                        help=f'Solver sub-steps per frame (default {registry.SUBSTEPS}).')
     parser.add_argument('--jobs', type=int, default=min(2, os.cpu_count() or 1), metavar='J',
                         help='Runs in parallel (default 2: both cores).')
     parser.add_argument('--only', nargs='+', default=[], metavar='NAME',
@@ -50,12 +48,11 @@ def run(args: argparse.Namespace, config: Config) -> int:
                 f"{row.get('seconds', 0):.1f} s, {row.get('ms_per_frame', 0):.1f} ms/frame")
             print(f"[{len(done):2d}/{total}] {row['name']}: {status}", flush=True)
 
-    total = sum(1 for e in thesis.EXPERIMENTS
-                if not args.only or any(o in e.name for o in args.only))
-    result = thesis.reproduce(args.out, args.frames, args.substeps, args.jobs, args.only,
+    total = len(registry.select(args.only))
+    result = runner.reproduce(args.out, args.frames, args.substeps, args.jobs, args.only,
                               args.assignments, not args.no_plots, progress)
     if args.publish:
-        thesis.publish(result, args.publish)
+        figures.publish(result, args.publish)
     verdicts = [v for _, v, _ in result['claims']]
     print(f"{result['report']}: {verdicts.count(True)} claims hold, {verdicts.count(False)} "
           f'do not, {verdicts.count(None)} not measured '

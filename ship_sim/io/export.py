@@ -31,6 +31,7 @@ from scipy.spatial.transform import Rotation
 from ship_sim.errors import ShipSimError
 from ship_sim.geometry.rotation import quaternion_matrices
 from ship_sim.io.trajectory import load_run, Trajectory
+from ship_sim.ocean.surface import OceanSurface
 
 FORMATS = ('usd', 'chan', 'csv', 'gltf')
 USD_EXTENSIONS = ('.usd', '.usda', '.usdc')  # what Usd.Stage.CreateNew can write
@@ -132,7 +133,7 @@ def write_usd(transforms: Transforms, vertices: np.ndarray, faces: np.ndarray, p
               ocean: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]] = None) -> None:
     """USD stage: /Ship (Xform, animated translate + orient) over /Ship/Hull (Mesh); with
     ``ocean`` (from :func:`ocean_patch`) also /Ocean, a grid Mesh with time-sampled points."""
-    try:
+    try:  # usd-core is optional (the export extra)
         from pxr import Gf, Sdf, Usd, UsdGeom, Vt
     except ImportError:
         raise ShipSimError("export --format usd needs usd-core (pip install 'usd-core').")
@@ -186,7 +187,7 @@ def write_gltf(transforms: Transforms, vertices: np.ndarray, faces: np.ndarray, 
                name: str = 'Ship') -> None:
     """glTF 2.0 (``.glb`` binary or ``.gltf`` + embedded buffer): the mesh on one node with
     a LINEAR translation + rotation animation, sampled at every frame time (s from 0)."""
-    try:
+    try:  # pygltflib is optional (the export extra)
         import pygltflib as g
     except ImportError:
         raise ShipSimError("export --format gltf needs pygltflib (pip install 'pygltflib').")
@@ -271,7 +272,6 @@ def export_run(run_dir: str, fmt: str, out: str, up: str = '', start_frame: int 
     elif fmt == 'usd':
         ocean = None
         if ocean_cells > 0:
-            from ship_sim.ocean.surface import OceanSurface
             margin = ocean_margin or float(np.ptp(hull.render_vertices, axis=0).max())
             ocean = ocean_patch(trajectory, OceanSurface(config), ocean_cells, margin)
         write_usd(transforms, hull.render_vertices, hull.render_faces, out,

@@ -21,7 +21,7 @@ from ship_sim.io.trajectory import state_row, Trajectory
 DPI = 110
 
 
-def _pyplot():
+def pyplot():
     """matplotlib.pyplot on the Agg backend (imported on first use: it takes ~0.5 s)."""
     import matplotlib
     matplotlib.use('Agg')
@@ -36,7 +36,7 @@ def _title(fig: Any, title: str) -> None:
 
 def plot_motion(trajectory: Trajectory, path: str, title: str = '') -> str:
     """Heave, roll and pitch over time."""
-    plt = _pyplot()
+    plt = pyplot()
     angles = np.degrees(np.unwrap(euler_angles(trajectory.orientation), axis=0))
     fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
     series = ((trajectory.position[:, 2], 'heave z (m)', 'tab:blue'),
@@ -57,7 +57,7 @@ def plot_motion(trajectory: Trajectory, path: str, title: str = '') -> str:
 def plot_forces(trajectory: Trajectory, path: str, weight: Optional[float] = None,
                 title: str = '') -> str:
     """Total hydrostatic force and torque (world components) over time (thesis 2.2, 2.3)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     t = trajectory.time
     top.plot(t, trajectory.force[:, 2] / 1e3, color='tab:blue', lw=1.1, label='Fz (up)')
@@ -88,7 +88,7 @@ def plot_track(trajectory: Trajectory, path: str, target: Optional[np.ndarray] =
     With a moving target a second panel shows the position along the target's direction of
     motion against time, ship and target, so lag and overshoot read directly.
     """
-    plt = _pyplot()
+    plt = pyplot()
     moving = target is not None and np.ptp(target[:, :2], axis=0).max() > 0
     if moving:
         fig, (ax, along) = plt.subplots(2, 1, figsize=(8, 8),

@@ -14,15 +14,13 @@ from __future__ import annotations
 import os
 from typing import Any, Optional, Sequence
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402, I202 - after selecting the backend
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402, I100
-import numpy as np  # noqa: E402
+import numpy as np
 
-from ship_sim.errors import ShipSimError  # noqa: E402
-from ship_sim.io.summary import world_vertices  # noqa: E402
-from ship_sim.io.trajectory import load_run  # noqa: E402
+from ship_sim.errors import ShipSimError
+from ship_sim.io.plots import pyplot
+from ship_sim.io.summary import world_vertices
+from ship_sim.io.trajectory import load_run
+from ship_sim.ocean.surface import OceanSurface
 
 CAMERAS = ('chase', 'fixed')
 SIZE = (1024, 576)   # px; both multiples of 16 for H.264
@@ -54,6 +52,13 @@ def parse_frames(text: str, count: int) -> range:
     return range(start, stop)
 
 
+def _poly3d_collection() -> Any:
+    """matplotlib's Poly3DCollection (imported on first use, as pyplot: matplotlib is slow
+    to import)."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    return Poly3DCollection
+
+
 def _shade(normals: np.ndarray, rgb: np.ndarray, alpha: float,
            light_dir: np.ndarray = LIGHT, contrast: float = 0.65) -> np.ndarray:
     lengths = np.linalg.norm(normals, axis=1, keepdims=True)
@@ -71,10 +76,7 @@ class Renderer:
         if camera not in CAMERAS:
             raise ShipSimError(f"--camera expects one of {', '.join(CAMERAS)}, got '{camera}'.")
         self.trajectory, self.config, self.hull, self.camera = trajectory, config, hull, camera
-        if ocean is None:
-            from ship_sim.ocean.surface import OceanSurface
-            ocean = OceanSurface(config)
-        self.ocean = ocean
+        self.ocean = OceanSurface(config) if ocean is None else ocean
         self.vertices = world_vertices(trajectory, hull.render_vertices, hull.center_of_mass)
         self.faces = np.asarray(hull.render_faces, dtype=np.int64)
         extent = float(np.ptp(hull.render_vertices, axis=0).max())
@@ -85,7 +87,8 @@ class Renderer:
             self.fixed_center = 0.5 * (lo + hi)
             self.half = max(self.half, 0.6 * float(np.max(hi[:2] - lo[:2])))
         dpi = 100
-        self.fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
+        self._plt = pyplot()
+        self.fig = self._plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
         self.fig.patch.set_facecolor(SKY_RGB)
         self._label = self.fig.text(0.015, 0.955, '', fontsize=11, family='monospace')
         self.ax = self.fig.add_axes((-0.2, -0.3, 1.4, 1.55), projection='3d')  # crop margins
@@ -122,8 +125,8 @@ class Renderer:
         hull_colors = _shade(hull_normals, HULL_RGB, 1.0)
         polys = list(quads) + list(tris)
         colors = np.vstack([water_colors, hull_colors])
-        collection = Poly3DCollection(polys, facecolors=colors, edgecolors=colors,
-                                      linewidths=0.25)
+        collection = _poly3d_collection()(polys, facecolors=colors, edgecolors=colors,
+                                          linewidths=0.25)
         ax.add_collection3d(collection)
         z_half = max(0.35 * half, 1.0)
         z_mid = sea if self.camera == 'fixed' else 0.5 * (sea + center[2])
@@ -138,7 +141,7 @@ class Renderer:
         return np.asarray(self.fig.canvas.buffer_rgba())[:, :, :3].copy()
 
     def close(self) -> None:
-        plt.close(self.fig)
+        self._plt.close(self.fig)
 
 
 def render_run(run_dir: str, out: str, frames: str = '', camera: str = 'chase',
@@ -158,6 +161,7 @@ def render_run(run_dir: str, out: str, frames: str = '', camera: str = 'chase',
     renderer = Renderer(trajectory, config, hull, camera, ocean=ocean)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     try:
+        # imageio (and imageio-ffmpeg for .mp4) is optional: the export extra
         if extension == '.png':
             import imageio.v3 as iio
             iio.imwrite(out, renderer.frame(chosen[0]))

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from ship_sim.experiments import thesis
+from ship_sim.experiments.thesis import claims, registry
 
 
 def _thesis(out, *extra):
@@ -29,9 +29,9 @@ def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
     with open(out / 'results.csv', newline='') as stream:
         rows = list(csv.DictReader(stream))
     names = [r['name'] for r in rows]
-    assert names == [e.name for e in thesis.EXPERIMENTS]
-    assert len([e for e in thesis.EXPERIMENTS if e.group == 'grid']) == 24
-    scale = {e.name: e.frames_scale for e in thesis.EXPERIMENTS}
+    assert names == [e.name for e in registry.EXPERIMENTS]
+    assert len([e for e in registry.EXPERIMENTS if e.group == 'grid']) == 24
+    scale = {e.name: e.frames_scale for e in registry.EXPERIMENTS}
     for row in rows:
         assert row['error'] == ''
         frames = round(6 * scale[row['name']]) + 1   # frame 0 plus the steps
@@ -48,7 +48,7 @@ def test_every_experiment_runs_and_lands_in_the_tables(tiny_run):
 def test_report_sets_every_claim_beside_numbers_and_a_verdict(tiny_run):
     out, _ = tiny_run
     report = (out / 'report.md').read_text()
-    for claim in thesis.CLAIMS:
+    for claim in claims.CLAIMS:
         line = next(line for line in report.splitlines() if claim.text in line)
         assert line.rstrip().endswith(('| holds |', '| **does not hold** |',
                                        '| not measured |'))
@@ -74,7 +74,7 @@ def test_plots_and_comparison_figures(tmp_path):
 
 def _rows(**overrides):
     """Synthetic results rows: names -> values for the claims under test."""
-    base = {name: {'name': name} for name in (e.name for e in thesis.EXPERIMENTS)}
+    base = {name: {'name': name} for name in (e.name for e in registry.EXPERIMENTS)}
     for key, value in overrides.items():
         name, column = key.split('__')
         base[name.replace('_', '-')][column] = value
@@ -82,7 +82,7 @@ def _rows(**overrides):
 
 
 def _verdict(rows, text):
-    return next(v for c, v, _ in thesis.evaluate_claims(rows) if c.text.startswith(text))
+    return next(v for c, v, _ in claims.evaluate_claims(rows) if c.text.startswith(text))
 
 
 def test_verdicts_follow_the_numbers():

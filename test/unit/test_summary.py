@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from ship_sim.config import Config
+from ship_sim.errors import ShipSimError
 from ship_sim.geometry import rotation
 from ship_sim.io import summary as analysis
 from ship_sim.io import trajectory
@@ -187,7 +188,7 @@ def test_trajectory_csv_round_trip_and_summary_json(tmp_path):
 def test_bad_trajectory_file_is_a_user_error(tmp_path):
     path = tmp_path / 'bad.csv'
     path.write_text('a,b\n1,2\n')
-    with pytest.raises(analysis.ShipSimError, match='expects columns'):
+    with pytest.raises(ShipSimError, match='expects columns'):
         trajectory.load_trajectory(str(path))
 
 
