@@ -8,8 +8,9 @@ Arguments (``ros2 launch ship_sim ship_sim.launch.py name:=value``):
   (``params_files:=cargo.yaml,sea_storm.yaml,art_storm.yaml``); ``''`` = built-in defaults;
 * ``use_sim_time`` -- the node (and the recorder) use ``/clock``; the node publishes it
   itself, its stepping timer runs on the steady clock, so this cannot deadlock;
-* ``record`` -- also start ``ros2 bag record`` (MCAP) of pose, twist, odom, wrench,
-  wave_height, wave_height/info, hull, /clock and /diagnostics; ``bag`` names its folder.
+* ``record`` -- also start ``ros2 bag record`` (MCAP) of the node's topics
+  (``ship_sim.ros.topics.PUBLISHED``: pose, twist, odom, wrench, wave_height,
+  wave_height/info, hull, /clock and /diagnostics; not /tf); ``bag`` names its folder.
 """
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
@@ -17,9 +18,10 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 from ship_sim.ros.launch_support import params_files
+from ship_sim.ros.topics import PUBLISHED
 
 PACKAGE = 'ship_sim'
-TOPICS = ('pose', 'twist', 'odom', 'wrench', 'wave_height', 'wave_height/info', 'hull')
+RECORDED = [topic.name for topic in PUBLISHED if topic.name != '/tf']
 
 
 def _truthy(text: str) -> bool:
@@ -36,7 +38,7 @@ def _launch_setup(context, *args, **kwargs):
                     emulate_tty=True)]
     if _truthy(LaunchConfiguration('record').perform(context)):
         prefix = f'/{namespace}' if namespace else ''
-        topics = [f'{prefix}/{topic}' for topic in TOPICS] + ['/clock', '/diagnostics']
+        topics = [name if name.startswith('/') else f'{prefix}/{name}' for name in RECORDED]
         command = ['ros2', 'bag', 'record', '--storage', 'mcap']
         bag = LaunchConfiguration('bag').perform(context)
         if bag:

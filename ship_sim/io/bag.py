@@ -4,27 +4,18 @@
 library's, never hand-written CDR) and records offered QoS profiles in ``metadata.yaml`` and
 in the MCAP channel metadata, as rosbag2 does.  :class:`BagWriter` is a ``ship-sim run``
 output writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) producing ``DIR/bag``
-with the topics and types the node publishes (TEAM.md message contract), built from the same
-:mod:`ship_sim.ros.telemetry` numbers, every stamp and log time = simulation time:
-
-=====================  =================================  ==================================
-topic                  type                               when
-=====================  =================================  ==================================
-``/clock``             rosgraph_msgs/msg/Clock            every frame
-``/pose``              geometry_msgs/msg/PoseStamped      every frame (or ``publish_rate``)
-``/twist``             geometry_msgs/msg/Twist            same (body frame)
-``/odom``              nav_msgs/msg/Odometry              same (twist in ``child_frame_id``)
-``/wrench``            geometry_msgs/msg/WrenchStamped    same (hydrostatic, about the COM)
-``/wave_height``       sensor_msgs/msg/Image (32FC1)      ``wave_height_rate``
-``/wave_height/info``  nav_msgs/msg/MapMetaData           once (transient local)
-``/hull``              visualization_msgs/msg/Marker      ``hull_rate`` (transient local)
-``/tf``                tf2_msgs/msg/TFMessage             with ``/pose``: frame_id -> child
-=====================  =================================  ==================================
+with the topics, types and offered QoS the node publishes -- the recorded entries of the one
+topic table, :data:`ship_sim.ros.topics.PUBLISHED` (``/clock``, pose, twist, odom, wrench,
+wave_height, wave_height/info, hull, ``/tf``; ``docs/ros.md`` describes each) -- built from
+the same :mod:`ship_sim.ros.telemetry` numbers, every stamp and log time = simulation time.
+Topics that would carry nothing are left out (``wave_height_rate`` or ``hull_rate`` 0,
+``publish_clock`` false: the table's ``requires``).
 
 The hull marker carries the render mesh in the body frame and the ship's pose (as the node's).
 Schedules follow the node: the first frame publishes everything, later frames publish a
 topic of rate r when an instant k / r lies in (previous time, time].  The node's
 ``/diagnostics`` (wall-clock status) has no offline counterpart and is not recorded.
+This module imports no rclpy: messages are the type store's classes.
 """
 from __future__ import annotations
 
@@ -42,6 +33,7 @@ from rosbags.typesys import get_typestore, Stores
 
 from ship_sim.errors import ShipSimError
 from ship_sim.ros import telemetry
+from ship_sim.ros.topics import NODE_NAME, PUBLISHED, Qos as TopicQos, Topic
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 BAG_VERSION = 9  # rosbag2 metadata version written by Jazzy
@@ -50,35 +42,28 @@ BAG_VERSION = 9  # rosbag2 metadata version written by Jazzy
 INFINITE = QosTime(sec=9223372036, nsec=854775807)
 
 
-def offered_qos(reliable: bool = True, transient_local: bool = False) -> Qos:
-    """An offered QoS profile as Jazzy's recorder stores it (publisher endpoint info).
+def offered_qos(qos: TopicQos) -> Qos:
+    """The offered QoS profile of a publisher of ``qos``, as Jazzy's recorder stores it.
 
     Endpoint info carries no history or depth, so rosbag2 writes ``unknown`` / 0 for them.
     """
     return Qos(
         history=QosHistory.UNKNOWN, depth=0,
-        reliability=QosReliability.RELIABLE if reliable else QosReliability.BEST_EFFORT,
-        durability=(QosDurability.TRANSIENT_LOCAL if transient_local
+        reliability=QosReliability.RELIABLE if qos.reliable else QosReliability.BEST_EFFORT,
+        durability=(QosDurability.TRANSIENT_LOCAL if qos.transient_local
                     else QosDurability.VOLATILE),
         deadline=INFINITE, lifespan=INFINITE, liveliness=QosLiveliness.AUTOMATIC,
         liveliness_lease_duration=INFINITE, avoid_ros_namespace_conventions=False)
 
 
-# Topic -> (type, offered QoS): what ship_sim/node.py publishes (see TEAM.md).
-TOPICS: dict[str, tuple[str, Qos]] = {
-    '/clock': ('rosgraph_msgs/msg/Clock', offered_qos()),
-    '/pose': ('geometry_msgs/msg/PoseStamped', offered_qos()),
-    '/twist': ('geometry_msgs/msg/Twist', offered_qos()),
-    '/odom': ('nav_msgs/msg/Odometry', offered_qos()),
-    '/wrench': ('geometry_msgs/msg/WrenchStamped', offered_qos()),
-    '/wave_height': ('sensor_msgs/msg/Image', offered_qos()),
-    '/wave_height/info': ('nav_msgs/msg/MapMetaData', offered_qos(transient_local=True)),
-    '/hull': ('visualization_msgs/msg/Marker', offered_qos(transient_local=True)),
-    '/tf': ('tf2_msgs/msg/TFMessage', offered_qos()),
-}
-# The node's hull marker: namespace = node name, this colour (r, g, b, a).
-HULL_NAMESPACE = 'ship_sim'
-HULL_COLOR = (0.8, 0.8, 0.8, 1.0)
+def recorded_topics(config: Any) -> list[Topic]:
+    """The node's topics a run with ``config`` records (those that carry anything)."""
+    return [topic for topic in PUBLISHED
+            if topic.recorded and (topic.requires is None or config[topic.requires])]
+
+
+# The node's hull marker: namespace = the node's default name.
+HULL_NAMESPACE = NODE_NAME
 
 
 def nanoseconds(seconds: float) -> int:
@@ -222,7 +207,7 @@ def hull_message(points: Sequence[Any], state: Any, time_ns: int, frame_id: str,
     ``pose * points`` are the world render vertices (thesis 2.6).  ``points``: Point objects
     from :func:`hull_points` (built once)."""
     marker = _T['visualization_msgs/msg/Marker']
-    r, g, b, a = HULL_COLOR
+    r, g, b, a = telemetry.HULL_COLOR
     return marker(
         header=_header(time_ns, frame_id), ns=namespace, id=0, type=marker.TRIANGLE_LIST,
         action=marker.ADD, pose=_pose(state.position, state.orientation),
@@ -291,8 +276,9 @@ class BagWriter:
     def enabled(cls, args: argparse.Namespace) -> bool:
         return not getattr(args, 'no_bag', False)
 
-    def topic(self, relative: str) -> str:
-        return f'{self.namespace}/{relative.lstrip("/")}'
+    def topic(self, name: str) -> str:
+        """The recorded name of a node topic: relative names go under the namespace."""
+        return name if name.startswith('/') else f'{self.namespace}/{name}'
 
     def open(self, out_dir: str, sim: Any) -> None:
         config = sim.config
@@ -305,16 +291,8 @@ class BagWriter:
         self.grid_gate = RateGate(config['wave_height_rate'])
         self.hull_gate = RateGate(config['hull_rate'])
         self.clock = bool(config['publish_clock'])
-        for name, (msgtype, qos) in TOPICS.items():
-            if name in ('/clock', '/tf'):
-                if name == '/tf' or self.clock:
-                    self.bag.add_topic(name, msgtype, [qos])
-                continue
-            if name.startswith('/wave_height') and config['wave_height_rate'] <= 0:
-                continue
-            if name == '/hull' and config['hull_rate'] <= 0:
-                continue
-            self.bag.add_topic(self.topic(name), msgtype, [qos])
+        for topic in recorded_topics(config):
+            self.bag.add_topic(self.topic(topic.name), topic.type, [offered_qos(topic.qos)])
         self._info_written = False
         self._hull_points: Optional[list] = None
 

@@ -1,13 +1,13 @@
 """A live topic recorder writing the same MCAP rosbag2 bags as ``ship-sim run`` (no rosbag2).
 
-For installs without ``ros2 bag``: an rclpy node discovers the topics (all, or the ones
-named), subscribes with ``raw=True`` (serialized CDR, never decoded and re-encoded) and writes
-every message through :class:`ship_sim.io.bag.BagFile` (MCAP, metadata version 9) until Ctrl-C or
-the duration ends.  As rosbag2 does, the subscription QoS adapts to the publishers found in
-the graph (``get_publishers_info_by_topic``): reliable only if every publisher is reliable,
-transient local only if every publisher is, so latched topics (``wave_height/info``,
-``hull``) arrive and a best-effort publisher still connects; the publishers' offered QoS
-profiles are stored in the bag.  Type names come from the graph.
+For installs without ``ros2 bag`` (this module imports rclpy): an rclpy node discovers the
+topics (all, or the ones named), subscribes with ``raw=True`` (serialized CDR, never decoded
+and re-encoded) and writes every message through :class:`ship_sim.io.bag.BagFile` (MCAP,
+metadata version 9) until Ctrl-C or the duration ends.  As rosbag2 does, the subscription
+QoS adapts to the publishers found in the graph (``get_publishers_info_by_topic``): reliable
+only if every publisher is reliable, transient local only if every publisher is, so latched
+topics (``wave_height/info``, ``hull``) arrive and a best-effort publisher still connects;
+the publishers' offered QoS profiles are stored in the bag.  Type names come from the graph.
 
 Log times are the recorder's receive times: system time, or simulation time (``/clock``)
 with ``use_sim_time``.  Without topics named, everything is recorded except hidden topics
@@ -15,16 +15,23 @@ and the ROS infrastructure topics ``/rosout`` and ``/parameter_events``.
 """
 from __future__ import annotations
 
-import importlib
 import signal
 import time
 from typing import Any, Callable, Optional, Sequence
 
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
+from rclpy.signals import SignalHandlerOptions
 from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
                                 QosReliability, QosTime)
 
 from ship_sim.errors import ShipSimError
 from ship_sim.io.bag import BagFile, TYPESTORE
+from ship_sim.ros.interfaces import message_class
 
 INFRASTRUCTURE = ('/rosout', '/parameter_events')
 DISCOVERY_PERIOD = 0.25  # s between graph queries for new topics or publishers
@@ -37,7 +44,6 @@ def _qos_time(duration: Any) -> QosTime:
 
 def offered_profile(profile: Any) -> Qos:
     """A publisher endpoint's rclpy QoSProfile as rosbag2 stores it (history unknown, depth 0)."""
-    from rclpy.qos import DurabilityPolicy, LivelinessPolicy, ReliabilityPolicy
     reliability = {ReliabilityPolicy.RELIABLE: QosReliability.RELIABLE,
                    ReliabilityPolicy.BEST_EFFORT: QosReliability.BEST_EFFORT}.get(
         profile.reliability, QosReliability.UNKNOWN)
@@ -54,9 +60,8 @@ def offered_profile(profile: Any) -> Qos:
                avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions))
 
 
-def adapted_qos(publishers: Sequence[Any], depth: int = 100) -> Any:
+def adapted_qos(publishers: Sequence[Any], depth: int = 100) -> QoSProfile:
     """Subscription QoS matching every publisher (rosbag2's adaptive rule)."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     profiles = [p.qos_profile for p in publishers]
     reliable = bool(profiles) and all(
         p.reliability == ReliabilityPolicy.RELIABLE for p in profiles)
@@ -66,12 +71,6 @@ def adapted_qos(publishers: Sequence[Any], depth: int = 100) -> Any:
         history=HistoryPolicy.KEEP_LAST, depth=depth,
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
-
-
-def message_class(type_name: str) -> Any:
-    """The Python message class of ``pkg/msg/Name`` (ImportError if not installed)."""
-    package, kind, name = type_name.split('/')
-    return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
 class Recorder:
@@ -143,14 +142,10 @@ def record(path: str, topics: Sequence[str] = (), duration: float = 0.0,
            args: Optional[list[str]] = None,
            log: Optional[Callable[[str], None]] = None) -> dict[str, int]:
     """Record until Ctrl-C (or ``duration`` s of wall time > 0); return messages per topic."""
-    import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-    from rclpy.parameter import Parameter
-    from rclpy.signals import SignalHandlerOptions
     if duration < 0:
         raise ShipSimError(f'--duration expects seconds >= 0, got {duration:g}.')
     bag = BagFile(path)
-    context = rclpy.context.Context()
+    context = Context()
     # Our own SIGINT/SIGTERM handling: stop spinning, then close the bag (metadata.yaml is
     # written on close).  Explicit handlers also work where a shell started us with SIGINT
     # ignored (a background job).

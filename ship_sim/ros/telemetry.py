@@ -1,14 +1,16 @@
 """Simulation state -> plain numbers for ROS 2 messages (no rclpy here).
 
-The node (``ship_sim/node.py``) and the offline bag writer both build their messages from
-these functions, so a live run and a recorded run carry the same numbers:
+The node (:mod:`ship_sim.ros.publishing`) and the offline bag writer (:mod:`ship_sim.io.bag`)
+both build their messages from these functions, so a live run and a recorded run carry the
+same numbers:
 
 * :func:`body_twist` -- the twist in the body frame (``child_frame_id``, REP 105);
 * :data:`ODOM_POSE_COVARIANCE` / :data:`ODOM_TWIST_COVARIANCE` -- what a ground-truth
   simulator reports as uncertainty;
 * :func:`grid_image` / :func:`grid_geometry` -- the wave-height grid as ``32FC1`` bytes and
   the ``nav_msgs/MapMetaData`` numbers that anchor it in the world frame;
-* :func:`hull_triangles` -- the render mesh as a ``Marker.TRIANGLE_LIST`` point list;
+* :func:`hull_triangles` / :data:`HULL_COLOR` -- the render mesh as a ``Marker.TRIANGLE_LIST``
+  point list, and its colour;
 * :func:`check_pose_target` / :func:`check_velocity_target` -- validation of incoming targets
   (NaN and Inf cross DDS untouched, so every message is checked here).
 
@@ -39,6 +41,9 @@ ODOM_TWIST_COVARIANCE: tuple[float, ...] = ODOM_POSE_COVARIANCE
 MAX_TARGET_DISTANCE = 1.0e6   # m from the world origin
 MAX_TARGET_SPEED = 1.0e3      # m/s (or rad/s for the ignored angular part)
 QUATERNION_TOLERANCE = 1.0e-3  # allowed | |q| - 1 |
+
+# The hull marker's colour (r, g, b, a): a light grey, opaque.
+HULL_COLOR = (0.8, 0.8, 0.8, 1.0)
 
 
 class TargetRejected(ShipSimError):

@@ -7,14 +7,20 @@ section per node (``/ship1/ship_sim``, ``/ship2/ship_sim``), as a launch file or
 import math
 import time
 
-from geometry_msgs.msg import PoseStamped
-import numpy as np
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from sensor_msgs.msg import Image
+import pytest
 
-from ship_sim.ros import telemetry
-from ship_sim.ros.node import ShipSimNode, STATE_QOS, TARGET_QOS
+pytest.importorskip('rclpy')
+
+from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+
+from ship_sim.ros import telemetry  # noqa: E402
+from ship_sim.ros.interfaces import STATE_QOS, TARGET_QOS  # noqa: E402
+from ship_sim.ros.node import ShipSimNode  # noqa: E402
+
 
 FLEET = '''
 /**:

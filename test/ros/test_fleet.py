@@ -10,17 +10,21 @@ import subprocess
 import sys
 import time
 
-from geometry_msgs.msg import PoseStamped
-import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from sensor_msgs.msg import Image
 
-from ship_sim.config import Config
-from ship_sim.ocean.surface import OceanSurface
-from ship_sim.ros import telemetry
-from ship_sim.ros.node import STATE_QOS
+pytest.importorskip('rclpy')
+
+from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+
+from ship_sim.config import Config  # noqa: E402
+from ship_sim.ocean.surface import OceanSurface  # noqa: E402
+from ship_sim.ros import telemetry  # noqa: E402
+from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
+
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FLEET = ROOT / 'config' / 'fleet.yaml'

@@ -12,12 +12,16 @@ import sys
 import textwrap
 import time
 
-from geometry_msgs.msg import PoseStamped
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
-from ship_sim.ros.node import STATE_QOS
+pytest.importorskip('rclpy')
+
+from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+
+from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
+
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LAUNCH_FILE = ROOT / 'launch' / 'ship_sim.launch.py'

@@ -5,30 +5,36 @@ bounded ``spin_once`` loop.  Physics is checked against independent truth where 
 reports it (the torus' Archimedes draft, the ocean's own sampler for the published grid).
 """
 import glob
+import importlib.util
 import math
 import os
 import pathlib
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
-from nav_msgs.msg import MapMetaData
-import numpy as np
 import pytest
-from rcl_interfaces.msg import ParameterType
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from scipy.optimize import brentq
-from sensor_msgs.msg import Image
-from std_srvs.srv import SetBool, Trigger
-from visualization_msgs.msg import Marker
 
-from ship_sim.config import Config, PARAMETERS
-from ship_sim.geometry import rotation
-from ship_sim.ros import telemetry
-from ship_sim.ros.node import (LATCHED_QOS, Pacer, parameter_overrides, parameter_table,
-                               ShipSimNode, STATE_QOS, TARGET_QOS)
+pytest.importorskip('rclpy')
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402, I100
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped  # noqa: E402
+from nav_msgs.msg import MapMetaData  # noqa: E402
+import numpy as np  # noqa: E402
+from rcl_interfaces.msg import ParameterType  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from scipy.optimize import brentq  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+from visualization_msgs.msg import Marker  # noqa: E402
+
+from ship_sim.config import Config, PARAMETERS  # noqa: E402
+from ship_sim.geometry import rotation  # noqa: E402
+from ship_sim.ros import telemetry  # noqa: E402
+from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS, TARGET_QOS  # noqa: E402
+from ship_sim.ros.node import ShipSimNode  # noqa: E402
+from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
+from ship_sim.ros.topics import PUBLISHED, SUBSCRIBED  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIGS = sorted(glob.glob(str(ROOT / 'config' / '*.yaml')))
@@ -93,24 +99,6 @@ def rig(ros_context):
 
 
 # ------------------------------------------------------------------------------ pure parts
-def test_pacer_follows_wall_time_times_rtf():
-    pacer = Pacer(frame_rate=20.0, real_time_factor=1.0)
-    pacer.restart(wall=100.0, frame=7)
-    assert pacer.due(100.0, 7) == 0
-    assert pacer.due(100.049, 7) == 0
-    assert pacer.due(100.05, 7) == 1
-    assert pacer.due(101.0, 7) == 20
-    assert pacer.due(101.0, 20) == 7
-    assert pacer.due(101.0, 40) == 0          # ahead: nothing due, never negative
-    assert pacer.achieved(101.0, 27) == pytest.approx(1.0)   # 20 frames at 20 fps in 1 s
-    assert pacer.achieved(102.0, 17) == pytest.approx(0.25)  # fell behind: 10 frames in 2 s
-    pacer.real_time_factor = 2.5
-    pacer.restart(wall=0.0, frame=0)
-    assert pacer.due(2.0, 0) == 100           # 2 s x 2.5 x 20 fps
-    pacer.real_time_factor = 0.0
-    assert pacer.due(0.0, 0) > 10**6          # as fast as possible
-
-
 def test_every_config_file_loads_and_names_parameters():
     assert len(CONFIGS) >= 13
     for path in CONFIGS:
@@ -141,18 +129,6 @@ def test_scenario_layerings_build_a_simulation(names):
     assert np.all(np.isfinite(simulation.state.position))
     if 'pid_animation' in names:
         assert simulation.state.position[0] == -200.0   # starts at the first keyframe
-
-
-def test_readme_lists_every_parameter_topic_and_service():
-    readme = (ROOT / 'README.md').read_text()
-    section = readme.split('## The ROS 2 node', 1)[1].split('\n## ', 1)[0]
-    assert parameter_table() in section, 'regenerate: python -c "from ship_sim.ros.node import ' \
-        'parameter_table; print(parameter_table())"'
-    for name in ('pose', 'twist', 'odom', 'wrench', 'wave_height', 'wave_height/info', 'hull',
-                 '/clock', '/diagnostics', 'target_pose', 'target_velocity',
-                 'target_velocity_stamped', '~/reset', '~/set_paused', '~/step',
-                 '~/find_equilibrium'):
-        assert f'`{name}`' in section, name
 
 
 # ------------------------------------------------------------------------------ parameters
@@ -293,6 +269,35 @@ def test_live_parameters_change_the_running_simulation(rig):
 
 
 # ------------------------------------------------------------------------------ topics
+def test_the_node_offers_exactly_the_topic_table(rig):
+    """Publishers and subscriptions in the ROS graph = ship_sim.ros.topics (names, types, QoS)."""
+    factory, executor, client = rig
+    node = factory()
+    expected = {('/' + t.name.lstrip('/'), t.type) for t in PUBLISHED}
+    if importlib.util.find_spec('tf2_msgs') is None:   # the ros-jazzy-* wheels have none
+        expected.discard(('/tf', 'tf2_msgs/msg/TFMessage'))
+    assert spin_until(executor, lambda: expected <= _graph_topics(node, 'publisher'), 30.0)
+    published = _graph_topics(node, 'publisher') - {
+        ('/parameter_events', 'rcl_interfaces/msg/ParameterEvent'),
+        ('/rosout', 'rcl_interfaces/msg/Log')}
+    assert published == expected
+    assert _graph_topics(node, 'subscriber') == {('/' + t.name, t.type) for t in SUBSCRIBED}
+    for topic in PUBLISHED:
+        for info in node.get_publishers_info_by_topic('/' + topic.name.lstrip('/')):
+            if info.node_name != node.get_name():
+                continue
+            profile = info.qos_profile
+            assert (profile.reliability == STATE_QOS.reliability) == topic.qos.reliable
+            assert (profile.durability == LATCHED_QOS.durability) == topic.qos.transient_local
+
+
+def _graph_topics(node, kind):
+    query = (node.get_publisher_names_and_types_by_node if kind == 'publisher'
+             else node.get_subscriber_names_and_types_by_node)
+    return {(name, kind_) for name, types in query(node.get_name(), node.get_namespace())
+            for kind_ in types}
+
+
 def test_state_topics_and_wave_grid_match_the_ocean(rig):
     factory, executor, client = rig
     node = factory({'wave_height_rate': 20.0, 'hull_rate': 20.0, 'real_time_factor': 1.0,
@@ -362,18 +367,18 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     bad = [(math.nan, 0.0, 0.0), (1e300, 0.0, 0.0), (5.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0)),
            (5.0, 0.0, 0.0, (0.0, 0.0, 0.0, 1.0), 'map')]
     for count, args in enumerate(bad, start=1):
-        assert spin_until(executor, lambda: (send(*args), node.rejected_targets >= count)[1],
-                          20.0)
+        assert spin_until(
+            executor, lambda: (send(*args), node.statistics.rejected_targets >= count)[1], 20.0)
     end = time.monotonic() + 1.0   # let copies still in flight arrive
     spin_until(executor, lambda: time.monotonic() > end, 2.0)
-    rejected = node.rejected_targets
+    rejected = node.statistics.rejected_targets
     # warned about, throttled (rclpy logs to stderr): one sentence, fewer lines than rejections
     warnings = [line for line in capfd.readouterr().err.splitlines()
                 if 'rejected targets so far' in line]
     assert 1 <= len(warnings) < rejected, warnings
     assert 'target_pose' in warnings[0]
     spin_until(executor, lambda: node.simulation.state.time > 5.0, 240.0)
-    assert node.rejected_targets == rejected            # counted once each, no more
+    assert node.statistics.rejected_targets == rejected            # counted once each, no more
     assert np.all(np.isfinite(node.simulation.state.position))
     assert abs(node.simulation.state.position[0]) < 0.2  # still at its start
 
@@ -384,7 +389,7 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     assert spin_until(
         executor, lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
                            and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
-    assert node.rejected_targets == rejected
+    assert node.statistics.rejected_targets == rejected
 
 
 def test_target_yaw_steers_the_heading(rig):
@@ -427,7 +432,7 @@ def test_velocity_target_and_timeout(rig):
     stamped.header.frame_id = 'base_link'
     stamped.twist.linear.x = -1.0
     assert spin_until(executor, lambda: (stamped_pub.publish(stamped),
-                                         node.rejected_targets > 0)[1], 240.0)
+                                         node.statistics.rejected_targets > 0)[1], 240.0)
     stamped.header.frame_id = 'world'
 
     def moving_west():
@@ -464,12 +469,12 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     while time.monotonic() < end:
         executor.spin_once(timeout_sec=0.02)
         frames.append(node.simulation.state.frame)
-    assert node.lag_events >= 1
+    assert node.statistics.lag_events >= 1
     assert len(statuses) and any(st.level == DiagnosticStatus.WARN for st in statuses)
     # a throttled warning says so, with the factor achieved over the failed schedule
     warnings = [line for line in capfd.readouterr().err.splitlines()
                 if 'cannot keep pace with real_time_factor 1000' in line]
-    assert 1 <= len(warnings) < node.lag_events, warnings
+    assert 1 <= len(warnings) < node.statistics.lag_events, warnings
     achieved = float(warnings[0].split('achieved real-time factor ')[1].split(')')[0])
     assert 0.0 < achieved < 1000.0
     steps = np.diff(frames)

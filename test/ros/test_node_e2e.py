@@ -13,20 +13,25 @@ import subprocess
 import sys
 import time
 
-from geometry_msgs.msg import PoseStamped, Twist, WrenchStamped
-from nav_msgs.msg import MapMetaData, Odometry
-import numpy as np
 import pytest
-from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
-from rcl_interfaces.srv import GetParameters, SetParameters
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Image
-from std_srvs.srv import SetBool, Trigger
 
-from ship_sim.ros.node import LATCHED_QOS, STATE_QOS, TARGET_QOS
+pytest.importorskip('rclpy')
+
+from geometry_msgs.msg import PoseStamped, Twist, WrenchStamped  # noqa: E402, I100
+from nav_msgs.msg import MapMetaData, Odometry  # noqa: E402
+import numpy as np  # noqa: E402
+from rcl_interfaces.msg import (  # noqa: E402
+    Parameter as ParameterMsg, ParameterType, ParameterValue)
+from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS, TARGET_QOS  # noqa: E402
+
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 

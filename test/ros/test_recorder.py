@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 import yaml
 
+pytest.importorskip('rclpy')
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FRAME_NS = 50_000_000  # 20 fps
 
@@ -28,7 +30,6 @@ def _node_command():
 
 @pytest.fixture
 def live_node(ros_domain, tmp_path):
-    pytest.importorskip('rclpy')
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
     command = _node_command() + [
@@ -60,7 +61,7 @@ def test_record_a_live_node_and_read_it_back_twice(live_node, tmp_path):
     bag = tmp_path / 'bag'
     result = subprocess.run(
         [sys.executable, '-m', 'ship_sim.cli', 'record', 'pose', 'odom', '/clock',
-         'wave_height/info', 'hull', '--out', str(bag), '--duration', '5'],
+         'wave_height/info', 'hull', '--out', str(bag), '--duration', '8'],
         cwd=ROOT, env=live_node, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
 
@@ -80,7 +81,9 @@ def test_record_a_live_node_and_read_it_back_twice(live_node, tmp_path):
                      '/hull': 'visualization_msgs/msg/Marker'}
     assert counts['/wave_height/info'] == 1   # latched: delivered to a late subscriber
     assert counts['/hull'] >= 1
-    assert len(stamps) > 40                      # about 5 s at 20 fps (real time)
+    # 8 s of wall time at 20 fps real time, less the recorder's start and discovery on a
+    # loaded machine: at least 2 s of frames
+    assert len(stamps) > 40
     steps = np.diff(stamps)
     assert np.all(steps == FRAME_NS), np.unique(steps)  # one pose per frame, none lost
 

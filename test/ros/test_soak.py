@@ -12,13 +12,18 @@ import time
 import tracemalloc
 
 import numpy as np
-from rclpy.executors import SingleThreadedExecutor
+import pytest
 
-from ship_sim.benchmarks.soak import (equilibrium_energy, mechanical_energy,
-                                      orthonormality_error, rss_mb, SOAK)
-from ship_sim.config import Config
-from ship_sim.dynamics.simulation import Simulation
-from ship_sim.ros.node import parameter_overrides, ShipSimNode
+pytest.importorskip('rclpy')
+
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+
+from ship_sim.config import Config  # noqa: E402
+from ship_sim.dynamics.simulation import Simulation  # noqa: E402
+from ship_sim.ros.benchmarks.soak import (  # noqa: E402
+    equilibrium_energy, mechanical_energy, orthonormality_error, rss_mb, SOAK)
+from ship_sim.ros.node import ShipSimNode  # noqa: E402
+from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 SIM_ONLY = {key: value for key, value in SOAK.items()
             if key.startswith(('ship.', 'ocean.', 'solver.', 'hydrostatics.', 'damping.',
@@ -66,7 +71,7 @@ def test_node_memory_is_flat_over_thousands_of_published_frames(ros_context):
         rss0 = rss_mb()
         run_to(7000)
         growth = rss_mb() - rss0
-        assert node.totals['frames'] >= 7000      # every frame was published
+        assert node.statistics.frames >= 7000      # every frame was published
         assert growth < 16.0, f'resident memory grew {growth:.1f} MB over 6000 frames'
         assert orthonormality_error(node.simulation) < 1e-9
     finally:

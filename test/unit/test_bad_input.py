@@ -5,35 +5,30 @@
   load with the right volume);
 * parameters through the ``ship-sim`` process (wrong type, NaN/Inf, out of range,
   inconsistent, unknown, malformed YAML): exit 2, one line on stderr, no ``Traceback``;
-* parameter sets on a live node (hypothesis over names and values): refused with one sentence
-  or accepted exactly when :class:`Config` accepts them, and the node keeps stepping;
-* messages (hypothesis over every field, NaN/Inf/1e300, zero or non-unit quaternions, wrong
-  frame ids): refused exactly when the contract says, counted, the node keeps running; a
-  flood of bad messages over DDS is counted and warned about throttled.
+* target messages (hypothesis over every field, NaN/Inf/1e300, zero or non-unit quaternions,
+  wrong frame ids): refused by the node's target validation exactly when the contract says,
+  with one sentence, changing nothing.
+
+The live node's side -- parameter sets, the same messages through its subscription callbacks,
+a flood over DDS, a bad configuration given to the node process -- is
+``test/ros/test_node_bad_input.py``.
 """
 import math
-import os
 import pathlib
 import subprocess
 import sys
-import time
 import warnings
 
-from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
-import rclpy
-from rclpy.exceptions import ParameterNotDeclaredException
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
 
 from ship_sim.cli import main as cli
-from ship_sim.config import Config, PARAMETERS
+from ship_sim.config import Config
 from ship_sim.errors import MeshError, ParameterError, ShipSimError
 from ship_sim.hull.loading import load_hull
 from ship_sim.ros import telemetry
-from ship_sim.ros.node import parameter_overrides, ShipSimNode, TARGET_QOS
+from ship_sim.ros.targets import TargetArbiter
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CHEAP = ['ocean.grid_size=16', 'solver.substeps=5']
@@ -277,98 +272,7 @@ def test_exponent_floats_are_numbers_as_in_ros(tmp_path, capsys):
     assert code == 0, capsys.readouterr().err
 
 
-# ------------------------------------------------------------------------------ node
-FAST_NODE = {'ocean.grid_size': 16, 'solver.substeps': 5, 'status_period': 0.0,
-             'real_time_factor': 0.0, 'hull_rate': 0.0, 'wave_height_rate': 0.0,
-             'publish_rate': 0.0}
-LIVE = [spec for spec in PARAMETERS if not spec.read_only]
-NASTY = st.one_of(
-    st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -1e300, 0.0, -1.0, 1e-320, 3,
-                     True, '', 'x', '1.0', [], [math.nan] * 3, [1.0, 2.0], [1.0] * 3,
-                     [1e300] * 3, ['a'] * 3]),
-    st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6),
-    st.text(max_size=8), st.lists(st.floats(allow_nan=True), max_size=4))
-
-
-@pytest.fixture
-def node_rig(ros_context):
-    config = Config(FAST_NODE)
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    try:
-        yield node, executor
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
-
-
-def _spin_frames(node, executor, frames=3, timeout=20.0) -> None:
-    start = node.simulation.state.frame
-    end = time.monotonic() + timeout
-    while node.simulation.state.frame < start + frames and time.monotonic() < end:
-        executor.spin_once(timeout_sec=0.01)
-    assert node.simulation.state.frame >= start + frames, 'the node stopped stepping'
-
-
-def _ros_parameter(name, value):
-    try:
-        return Parameter(name, value=value)
-    except (TypeError, ValueError):       # rclpy itself cannot represent it (mixed list)
-        return None
-
-
-def test_node_parameter_sets_refused_or_applied_like_config(node_rig, capfd):
-    node, executor = node_rig
-    started = time.monotonic()
-
-    @settings(max_examples=150, deadline=None, derandomize=True,
-              suppress_health_check=list(HealthCheck))
-    @given(spec=st.sampled_from(LIVE), value=NASTY)
-    def check(spec, value):
-        parameter = _ros_parameter(spec.name, value)
-        if parameter is None:
-            return
-        before = node.config
-        try:
-            expected = before.replace({spec.name: parameter.value if not hasattr(
-                parameter.value, 'tolist') else parameter.value.tolist()})
-        except (ParameterError, TypeError):
-            expected = None
-        refused = node.rejected_parameters
-        result = node.set_parameters([parameter])[0]
-        assert node.rejected_parameters == refused + (1 if expected is None else 0)
-        if expected is None:
-            assert not result.successful, (spec.name, value)
-            assert result.reason and '\n' not in result.reason, result.reason
-            assert node.config is before and node.simulation.config == before
-        else:
-            assert result.successful, (spec.name, value, result.reason)
-            assert node.config == expected and node.simulation.config == expected
-            # back to the safe, fast settings for the next example
-            assert node.set_parameters([Parameter(spec.name, value=_ros(before, spec))]
-                                       )[0].successful
-    check()
-    _spin_frames(node, executor)
-    assert np.all(np.isfinite(node.simulation.state.position))
-    assert node.rejected_parameters > 10                 # the strategy refuses many
-    refused = node.rejected_parameters                   # the path of ~/set_parameters*
-    assert not node.set_parameters_atomically([Parameter('density', value=math.nan)]).successful
-    assert node.rejected_parameters == refused + 1
-    with pytest.raises(ParameterNotDeclaredException):   # an unknown name (the service
-        node.set_parameters_atomically([Parameter('densty', value=1.0)])  # answers a reason)
-    assert node.rejected_parameters == refused + 2
-    warnings = [line for line in capfd.readouterr().err.splitlines()
-                if 'refused parameter sets so far' in line]
-    assert 1 <= len(warnings) <= 1 + (time.monotonic() - started) / 5.0, warnings  # throttled
-
-
-def _ros(config, spec):
-    value = config[spec.name]
-    return list(value) if isinstance(value, tuple) else value
-
-
+# ------------------------------------------------------------------------------ targets
 def _expected_pose_ok(position, quaternion, frame) -> bool:
     if frame not in ('', 'world'):
         return False
@@ -390,8 +294,9 @@ UNIT = st.sampled_from([(0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0, 0.0), (0.5, 0.5, 0
                         (math.nan, 0.0, 0.0, 1.0)])
 
 
-def test_target_messages_refused_exactly_when_invalid(node_rig):
-    node, executor = node_rig
+def test_target_messages_refused_exactly_when_invalid():
+    """The node's target validation (its subscription callbacks use it: test/ros)."""
+    arbiter = TargetArbiter()
 
     @settings(max_examples=300, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))
@@ -399,29 +304,22 @@ def test_target_messages_refused_exactly_when_invalid(node_rig):
            quaternion=st.one_of(UNIT, st.tuples(FIELD, FIELD, FIELD, FIELD)), frame=FRAMES)
     def check(position, quaternion, frame):
         ok = _expected_pose_ok(list(position), list(quaternion), frame)
+        arbiter.clear()
         try:
-            target = telemetry.check_pose_target(position, quaternion, frame, 'world')
+            arbiter.offer_pose(position, quaternion, frame, 'world', wall=1.0)
         except telemetry.TargetRejected as error:
             assert not ok, (position, quaternion, frame, error)
             assert str(error).endswith('.') and '\n' not in str(error)
+            assert arbiter.pending is None and not arbiter.active     # nothing changed
         else:
             assert ok, (position, quaternion, frame)
-            assert np.all(np.isfinite(target.position)) and math.isfinite(target.yaw)
-        msg = PoseStamped()
-        msg.header.frame_id = frame
-        (msg.pose.position.x, msg.pose.position.y, msg.pose.position.z) = position
-        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-         msg.pose.orientation.w) = quaternion
-        rejected = node.rejected_targets
-        node._on_target_pose(msg)                    # the subscription callback itself
-        assert node.rejected_targets == rejected + (0 if ok else 1)
+            target = arbiter.take(heading_enabled=True)
+            assert np.all(np.isfinite(target['position'])) and math.isfinite(target['yaw'])
     check()
-    _spin_frames(node, executor)                     # pending good targets get applied
-    assert np.all(np.isfinite(node.simulation.state.position))
 
 
-def test_velocity_targets_refused_exactly_when_invalid(node_rig):
-    node, executor = node_rig
+def test_velocity_targets_refused_exactly_when_invalid():
+    arbiter = TargetArbiter()
 
     @settings(max_examples=200, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))
@@ -430,79 +328,17 @@ def test_velocity_targets_refused_exactly_when_invalid(node_rig):
     def check(linear, angular, frame):
         ok = (frame in (None, '', 'world') and all(math.isfinite(v) for v in linear + angular)
               and math.hypot(*linear) <= telemetry.MAX_TARGET_SPEED)
-        twist = Twist()
-        twist.linear.x, twist.linear.y, twist.linear.z = linear
-        twist.angular.x, twist.angular.y, twist.angular.z = angular
-        rejected = node.rejected_targets
-        if frame is None:
-            node._on_target_velocity(twist)
+        arbiter.clear()
+        try:
+            arbiter.offer_velocity(linear, angular, frame, 'world', wall=1.0)
+        except telemetry.TargetRejected as error:
+            assert not ok, (linear, angular, frame, error)
+            assert str(error).endswith('.') and '\n' not in str(error)
+            assert arbiter.pending is None and not arbiter.active
         else:
-            stamped = TwistStamped(twist=twist)
-            stamped.header.frame_id = frame
-            node._on_target_velocity_stamped(stamped)
-        assert node.rejected_targets == rejected + (0 if ok else 1), (linear, angular, frame)
+            assert ok, (linear, angular, frame)
+            assert np.all(np.isfinite(arbiter.take(heading_enabled=False)['velocity']))
     check()
-    _spin_frames(node, executor)
-    assert np.all(np.isfinite(node.simulation.state.velocity))
-
-
-def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(ros_context, capfd):
-    config = Config(dict(FAST_NODE, real_time_factor=1.0))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    sender = rclpy.create_node('flooder', context=ros_context)
-    publisher = sender.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(sender)
-    try:
-        end = time.monotonic() + 10.0
-        while node.count_subscribers('target_pose') == 0 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        while publisher.get_subscription_count() == 0 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        frame0 = node.simulation.state.frame
-        sent = 0
-        end = time.monotonic() + 2.0
-        while time.monotonic() < end:                # ~2 s of bad targets, 10 per spin
-            for _ in range(10):
-                msg = PoseStamped()
-                msg.pose.position.x = math.nan
-                msg.pose.orientation.w = 1.0
-                publisher.publish(msg)
-                sent += 1
-            executor.spin_once(timeout_sec=0.001)
-        for _ in range(50):
-            executor.spin_once(timeout_sec=0.01)
-        assert node.rejected_targets > 100, (node.rejected_targets, sent)
-        assert node.rejected_targets <= sent
-        assert node.simulation.state.frame > frame0 + 10     # it kept simulating
-        assert np.all(np.isfinite(node.simulation.state.position))
-    finally:
-        for item in (sender, node):
-            executor.remove_node(item)
-            item.destroy_node()
-        executor.shutdown()
-    err = capfd.readouterr().err
-    warnings = [line for line in err.splitlines() if 'rejected targets so far' in line]
-    assert 1 <= len(warnings) <= 2, err[-2000:]         # throttled: one per 5 s
-
-
-def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_domain, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    malformed = tmp_path / 'malformed.yaml'       # rcl parses it in rclpy.init (RCLError)
-    malformed.write_text('/**:\n  ros__parameters:\n    density: [1, 2\n')
-    for args, words in ((['-p', 'density:=-1.0'], "'density'"),
-                        (['-p', 'ship.mesh:=/nowhere.stl'], 'does not exist'),
-                        (['-p', 'ocean.grid_size:=100'], 'power of two'),
-                        (['--params-file', str(malformed)], 'malformed.yaml'),
-                        (['-p', 'density'], "'-p density'")):
-        result = subprocess.run([sys.executable, '-m', 'ship_sim.ros.node', '--ros-args'] + args,
-                                env=env, cwd=ROOT, capture_output=True, text=True, timeout=120)
-        assert result.returncode == 2, (args, result.stderr)
-        assert 'Traceback' not in result.stderr, result.stderr
-        errors = [line for line in result.stderr.splitlines() if 'error:' in line]
-        assert len(errors) == 1 and words in errors[0], result.stderr
 
 
 def test_shipsimerror_is_what_the_cli_catches():

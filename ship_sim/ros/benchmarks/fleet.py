@@ -1,4 +1,4 @@
-"""Fleet benchmark: how many ship nodes one machine holds at real time.
+"""Fleet benchmark (imports rclpy): how many ship nodes one machine holds at real time.
 
 ``ship-sim bench --suite fleet`` starts ``k`` ``ship_sim_node`` processes (namespaces
 ``/ship1`` .. ``/shipk``, one shared sea: same ocean parameters and seed, different initial
@@ -19,7 +19,13 @@ import subprocess
 import sys
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+
 from ship_sim.config import Config
+from ship_sim.ros.benchmarks.soak import allocate_domain
 
 THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
@@ -41,11 +47,6 @@ def node_command(namespace: str, values: dict) -> list:
 
 
 def _measure(mesh: str, count: int, seconds: float, domain: int) -> dict:
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from diagnostic_msgs.msg import DiagnosticArray
-
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     processes = []
@@ -106,11 +107,10 @@ def _measure(mesh: str, count: int, seconds: float, domain: int) -> dict:
 
 
 def run(config: Config, args: argparse.Namespace) -> None:
-    from ship_sim.benchmarks.soak import _allocate_domain
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     quick = getattr(args, 'quick', False)
     seconds = 5.0 if quick else 12.0
-    allocation, domain = _allocate_domain()
+    allocation, domain = allocate_domain()
     try:
         print(f'fleet: k ship_sim_node processes at real_time_factor 1 on {os.cpu_count()} '
               f'cores (20 fps x 100 sub-steps, mild Ochi sea 256 x 256, default publishing), '

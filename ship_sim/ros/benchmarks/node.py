@@ -1,4 +1,4 @@
-"""Node benchmark: the ROS 2 node at the thesis' settings, paced at real time.
+"""Node benchmark (imports rclpy): the ROS 2 node at the thesis' settings, paced at real time.
 
 For ``builtin:torus`` and ``builtin:cargo`` (20 fps x 100 sub-steps, composition4, mild Ochi
 sea, default publishing: state topics every frame, wave grid 2 Hz, hull 1 Hz) the node runs
@@ -11,10 +11,21 @@ cost of one wave-grid and one hull-marker message alone.  Nothing is asserted.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import time
 
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+
 from ship_sim.config import Config
+from ship_sim.ros.benchmarks.soak import allocate_domain
+from ship_sim.ros.interfaces import message_class, qos_profile
+from ship_sim.ros.node import ShipSimNode
+from ship_sim.ros.parameters import parameter_overrides
+from ship_sim.ros.publishing import stamp
+from ship_sim.ros.topics import PUBLISHED_BY_NAME
 
 THESIS = {
     'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
@@ -25,15 +36,6 @@ THESIS = {
 
 
 def _measure(config: Config, seconds: float, domain: int) -> dict:
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-    from geometry_msgs.msg import PoseStamped, Twist, WrenchStamped
-    from nav_msgs.msg import Odometry
-    from sensor_msgs.msg import Image
-
-    from ship_sim.ros.node import parameter_overrides, ShipSimNode, stamp, STATE_QOS
-
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = listener = None
@@ -44,46 +46,48 @@ def _measure(config: Config, seconds: float, domain: int) -> dict:
 
         def count(msg) -> None:
             received['n'] += 1
-        for msg_type, topic in ((PoseStamped, 'pose'), (Twist, 'twist'), (Odometry, 'odom'),
-                                (WrenchStamped, 'wrench'), (Image, 'wave_height')):
-            listener.create_subscription(msg_type, topic, count, STATE_QOS)
+        for name in ('pose', 'twist', 'odom', 'wrench', 'wave_height'):
+            topic = PUBLISHED_BY_NAME[name]
+            listener.create_subscription(message_class(topic.type), name, count,
+                                         qos_profile(topic.qos))
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         executor.add_node(listener)
         end = time.monotonic() + 1.0  # warm-up: discovery, first frames
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
-        totals0 = dict(node.totals)
+        totals0 = dataclasses.replace(node.statistics)
         sim0, wall0, cpu0 = node.simulation.state.time, time.monotonic(), time.process_time()
         end = wall0 + seconds
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
         wall = time.monotonic() - wall0
         cpu = time.process_time() - cpu0
-        frames = node.totals['frames'] - totals0['frames']
+        totals = node.statistics
+        frames = totals.frames - totals0.frames
         result = {
             'rtf': (node.simulation.state.time - sim0) / wall,
             'cpu': cpu / wall,
-            'step_ms': 1e3 * (node.totals['step_seconds'] - totals0['step_seconds'])
+            'step_ms': 1e3 * (totals.step_seconds - totals0.step_seconds) / max(frames, 1),
+            'step_cpu_ms': 1e3 * (totals.step_cpu_seconds - totals0.step_cpu_seconds)
             / max(frames, 1),
-            'step_cpu_ms': 1e3 * (node.totals['step_cpu_seconds']
-                                  - totals0['step_cpu_seconds']) / max(frames, 1),
-            'publish_ms': 1e3 * (node.totals['publish_seconds'] - totals0['publish_seconds'])
+            'publish_ms': 1e3 * (totals.publish_seconds - totals0.publish_seconds)
             / max(frames, 1),
             'frames': frames, 'received': received['n'],
         }
         now = node.simulation.state.time
+        publishing = node.publishing
         started = time.perf_counter()
         for _ in range(5):
-            node._publish_wave_height(now, stamp(now))
+            publishing.wave_height(now, stamp(now), node.config)
         result['grid_ms'] = 1e3 * (time.perf_counter() - started) / 5
         started = time.perf_counter()
         for _ in range(5):
-            node._publish_hull(stamp(now))
+            publishing.hull(stamp(now), node.config)
         result['hull_ms'] = 1e3 * (time.perf_counter() - started) / 5
         started = time.perf_counter()
         for _ in range(100):
-            node._publish_state(node.simulation.state, stamp(now))
+            publishing.state(node.simulation.state, stamp(now), node.config)
         result['state_ms'] = 1e3 * (time.perf_counter() - started) / 100
         result['triangles'] = len(node.simulation.hull.faces)
         return result
@@ -97,13 +101,7 @@ def _measure(config: Config, seconds: float, domain: int) -> dict:
 def run(config: Config, args: argparse.Namespace) -> None:
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     seconds = 3.0 if getattr(args, 'quick', False) else 10.0
-    try:
-        import domain_coordinator
-        allocation = domain_coordinator.domain_id()
-    except ImportError:  # a ROS install without it: the environment's domain
-        allocation = None
-    domain = allocation.__enter__() if allocation is not None else int(
-        os.environ.get('ROS_DOMAIN_ID', '0'))
+    allocation, domain = allocate_domain()
     try:
         print(f'node at real_time_factor 1.0, {seconds:g} s wall each (20 fps x 100 substeps, '
               'composition4, mild Ochi sea, default publishing):')

@@ -24,6 +24,12 @@ Flood
     process publishing ``target_pose`` at 1 kHz (every other message NaN, so both the
     rejection and the acceptance paths run).  Printed: RTF with/without, messages sent,
     rejected, and the node's CPU share.
+
+The measures (:func:`rss_mb`, :func:`orthonormality_error`, :func:`mechanical_energy`,
+:func:`equilibrium_energy`) and :func:`allocate_domain` need no ROS: rclpy, the message
+packages and the node are imported by the functions that start nodes, so this module imports
+where ROS is not installed (the short soak in ``test/ros/test_soak.py`` uses the measures on a
+bare Simulation).
 """
 from __future__ import annotations
 
@@ -39,6 +45,10 @@ from typing import Any, Optional
 import numpy as np
 
 from ship_sim.config import Config
+from ship_sim.dynamics import kernel
+from ship_sim.dynamics.equilibrium import find_equilibrium
+from ship_sim.geometry import rotation
+from ship_sim.hull.hydrostatics import hull_hydrostatics
 
 SOAK = {'ship.mesh': 'builtin:torus', 'ocean.spectrum': 'flat',
         'ocean.significant_wave_height': 0.0, 'hydrostatics.method': 'clipped',
@@ -66,8 +76,6 @@ def rss_mb() -> float:
 
 def orthonormality_error(sim: Any) -> float:
     """``max |R^T R - I|`` of the rotation built from the solver's raw (kernel) quaternion."""
-    from ship_sim.dynamics import kernel
-    from ship_sim.geometry import rotation
     raw = sim.kernel_inputs()['state'][kernel.S_QUAT:kernel.S_QUAT + 4]
     rot = rotation.rotation_matrix(raw)
     return float(np.max(np.abs(rot.T @ rot - np.eye(3))))
@@ -82,7 +90,6 @@ def mechanical_energy(sim: Any, position: Optional[np.ndarray] = None,
     the buoyancy); ``V_sub`` and the centre of buoyancy ``z_B`` come from the numpy reference
     :func:`ship_sim.hull.hydrostatics.hull_hydrostatics` (waterline clipping, exact in calm water).
     """
-    from ship_sim.hull.hydrostatics import hull_hydrostatics
     state, hull, cfg = sim.state, sim.hull, sim.config
     position = state.position if position is None else np.asarray(position, float)
     orientation = state.orientation if orientation is None else orientation
@@ -100,29 +107,35 @@ def mechanical_energy(sim: Any, position: Optional[np.ndarray] = None,
 
 def equilibrium_energy(sim: Any) -> float:
     """:func:`mechanical_energy` of the hull at its calm-water equilibrium, J."""
-    from ship_sim.dynamics.equilibrium import find_equilibrium
     report = find_equilibrium(sim.config, sim.hull, method='direct')
     return mechanical_energy(sim, report.position, report.orientation, at_rest=True)
 
 
 # ------------------------------------------------------------------------------ ROS helpers
-def _allocate_domain():
+def allocate_domain() -> tuple[Any, int]:
+    """(allocation to release with ``__exit__``, or None; a ROS_DOMAIN_ID to use).
+
+    ``domain_coordinator`` hands out a domain no other process on this machine uses; a ROS
+    install without it (imported when asked) falls back to the environment's domain.
+    """
     try:
         import domain_coordinator
-    except ImportError:  # a ROS install without it: the environment's domain
+    except ImportError:
         return None, int(os.environ.get('ROS_DOMAIN_ID', '0'))
     allocation = domain_coordinator.domain_id()
     return allocation, allocation.__enter__()
 
 
 def _soak(config: Config, frames: int, domain: int) -> None:
+    # ROS loads here, when the suite runs (the measures above import without it).
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
-    from geometry_msgs.msg import PoseStamped
-    from rosgraph_msgs.msg import Clock
 
-    from ship_sim.ros.node import parameter_overrides, ShipSimNode, STATE_QOS
+    from ship_sim.ros.interfaces import message_class, qos_profile
+    from ship_sim.ros.node import ShipSimNode
+    from ship_sim.ros.parameters import parameter_overrides
+    from ship_sim.ros.topics import PUBLISHED_BY_NAME
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)
@@ -140,8 +153,10 @@ def _soak(config: Config, frames: int, domain: int) -> None:
 
         def on_clock(msg) -> None:
             counts['clock'] += 1
-        listener.create_subscription(PoseStamped, 'pose', on_pose, STATE_QOS)
-        listener.create_subscription(Clock, '/clock', on_clock, STATE_QOS)
+        for name, callback in (('pose', on_pose), ('/clock', on_clock)):
+            topic = PUBLISHED_BY_NAME[name]
+            listener.create_subscription(message_class(topic.type), name, callback,
+                                         qos_profile(topic.qos))
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         executor.add_node(listener)
@@ -179,7 +194,7 @@ def _soak(config: Config, frames: int, domain: int) -> None:
               f'frames/s, real-time factor {sim.state.time / wall:.0f}); energy of the motion '
               f'E(0) - E_eq = {e0 - e_eq:.1f} J; RSS growth after the first 10 % '
               f'{rss_mb() - rss0:.2f} MB; instabilities: '
-              f"{'none' if node._instability is None and not node.paused else 'yes'}.")
+              f"{'none' if node.instability is None and not node.paused else 'yes'}.")
     finally:
         for item in (listener, node):
             if item is not None:
@@ -190,24 +205,27 @@ def _soak(config: Config, frames: int, domain: int) -> None:
 def _flood_process(domain: int, seconds: float, rate: float) -> subprocess.Popen:
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    return subprocess.Popen([sys.executable, '-m', 'ship_sim.benchmarks.soak', 'flood',
+    return subprocess.Popen([sys.executable, '-m', 'ship_sim.ros.benchmarks.soak', 'flood',
                              str(domain), str(seconds), str(rate)], env=env,
                             stdout=subprocess.PIPE, text=True)
 
 
 def flood(domain: int, seconds: float, rate: float) -> int:
     """Publish ``target_pose`` at ``rate`` Hz for ``seconds`` (every other one NaN)."""
+    # ROS loads here, when the flooder process runs.
     import rclpy
     from rclpy.context import Context
     from geometry_msgs.msg import PoseStamped
 
-    from ship_sim.ros.node import TARGET_QOS
+    from ship_sim.ros.interfaces import qos_profile
+    from ship_sim.ros.topics import SUBSCRIBED_BY_NAME
 
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.create_node('target_flood', context=context)
     try:
-        publisher = node.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+        publisher = node.create_publisher(
+            PoseStamped, 'target_pose', qos_profile(SUBSCRIBED_BY_NAME['target_pose'].qos))
         end = time.monotonic() + 10.0
         while publisher.get_subscription_count() == 0 and time.monotonic() < end:
             time.sleep(0.01)
@@ -237,11 +255,13 @@ def flood(domain: int, seconds: float, rate: float) -> int:
 
 
 def _flood(config: Config, seconds: float, domain: int) -> None:
+    # ROS loads here, when the suite runs.
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
 
-    from ship_sim.ros.node import parameter_overrides, ShipSimNode
+    from ship_sim.ros.node import ShipSimNode
+    from ship_sim.ros.parameters import parameter_overrides
 
     print(f'flood: thesis torus (20 fps x 100 sub-steps, mild Ochi sea, PID on), {seconds:g} s '
           f'per phase; a second process publishes target_pose at {FLOOD_RATE:g} Hz (every '
@@ -262,7 +282,7 @@ def _flood(config: Config, seconds: float, domain: int) -> None:
             def phase(process: Optional[subprocess.Popen]) -> tuple[float, float]:
                 if process is not None:  # wait until it is connected and sending
                     end = time.monotonic() + 15.0
-                    while node.rejected_targets == 0 and time.monotonic() < end:
+                    while node.statistics.rejected_targets == 0 and time.monotonic() < end:
                         executor.spin_once(timeout_sec=0.01)
                 sim0, wall0, cpu0 = node.simulation.state.time, time.monotonic(), \
                     time.process_time()
@@ -278,9 +298,9 @@ def _flood(config: Config, seconds: float, domain: int) -> None:
             quiet, cpu_quiet = phase(None)
             process = _flood_process(domain, seconds + 20.0, FLOOD_RATE)
             try:
-                rejected0 = node.rejected_targets
+                rejected0 = node.statistics.rejected_targets
                 loud, cpu_loud = phase(process)
-                rejected = node.rejected_targets - rejected0
+                rejected = node.statistics.rejected_targets - rejected0
             finally:
                 process.terminate()
                 out, _ = process.communicate(timeout=30)
@@ -303,7 +323,7 @@ def run(config: Config, args: argparse.Namespace) -> None:
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     quick = getattr(args, 'quick', False)
     hours = 10.0 / 60.0 if quick else 2.0
-    allocation, domain = _allocate_domain()
+    allocation, domain = allocate_domain()
     try:
         soak_config = config.replace(SOAK)
         _soak(soak_config, int(round(hours * 3600 * soak_config['solver.frame_rate'])), domain)
@@ -317,4 +337,4 @@ if __name__ == '__main__':
     if len(sys.argv) == 5 and sys.argv[1] == 'flood':
         flood(int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]))
     else:
-        sys.exit('usage: python -m ship_sim.benchmarks.soak flood DOMAIN SECONDS RATE_HZ')
+        sys.exit('usage: python -m ship_sim.ros.benchmarks.soak flood DOMAIN SECONDS RATE_HZ')

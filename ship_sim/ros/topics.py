@@ -1,0 +1,90 @@
+"""The node's topic contract, written once (no rclpy here).
+
+:data:`PUBLISHED` lists every topic :class:`ship_sim.ros.node.ShipSimNode` publishes -- name,
+message type, QoS and the parameter that schedules it -- and :data:`SUBSCRIBED` the target
+topics it listens to.  The node creates its publishers and subscriptions from these tables;
+the offline bag writer (:mod:`ship_sim.io.bag`, ``ship-sim run``) records the ``recorded``
+topics under the same names, types and offered QoS; the README's topic tables describe them.
+
+Names without a leading ``/`` are relative: a namespace (``/ship1``) or a remap places them.
+Types are ROS 2 interface names (``pkg/msg/Name``), the keys of the rosbags type store.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+# The node's default name; also the namespace of its hull marker (live and in bags).
+NODE_NAME = 'ship_sim'
+
+
+@dataclass(frozen=True)
+class Qos:
+    """A QoS profile in plain terms: keep-last ``depth``, reliability and durability."""
+
+    depth: int
+    reliable: bool = True
+    transient_local: bool = False
+
+    def describe(self) -> str:
+        """The README's wording, e.g. ``reliable, volatile, 10``."""
+        return ', '.join((
+            'reliable' if self.reliable else 'best effort',
+            'transient local' if self.transient_local else 'volatile', str(self.depth)))
+
+
+# State topics: reliable + volatile, depth 10 -- a default subscriber, RViz and
+# `ros2 bag record` all connect.  Geometry that changes rarely (grid info, hull) is latched:
+# transient local, so a late subscriber gets the last message.  Target subscriptions are best
+# effort: they accept reliable and best-effort publishers.  /tf keeps 100 (many frames).
+STATE = Qos(depth=10)
+LATCHED = Qos(depth=1, transient_local=True)
+TARGET = Qos(depth=10, reliable=False)
+TF = Qos(depth=100)
+
+
+@dataclass(frozen=True)
+class Topic:
+    """One topic of the contract.
+
+    ``rate`` names the parameter that schedules it (a rate in Hz; for ``/diagnostics`` the
+    period ``status_period`` in s; ``None``: every frame, or once for ``wave_height/info``).
+    ``requires`` names a parameter that must be non-zero (true) for the topic to carry
+    anything, so a bag leaves it out otherwise.  ``recorded`` says whether ``ship-sim run``
+    writes it into its bag (``/diagnostics`` is wall-clock status, it has no offline
+    counterpart).
+    """
+
+    name: str
+    type: str
+    qos: Qos
+    rate: Optional[str] = None
+    requires: Optional[str] = None
+    recorded: bool = True
+
+
+PUBLISHED: tuple[Topic, ...] = (
+    Topic('/clock', 'rosgraph_msgs/msg/Clock', STATE, requires='publish_clock'),
+    Topic('pose', 'geometry_msgs/msg/PoseStamped', STATE, rate='publish_rate'),
+    Topic('twist', 'geometry_msgs/msg/Twist', STATE, rate='publish_rate'),
+    Topic('odom', 'nav_msgs/msg/Odometry', STATE, rate='publish_rate'),
+    Topic('wrench', 'geometry_msgs/msg/WrenchStamped', STATE, rate='publish_rate'),
+    Topic('wave_height', 'sensor_msgs/msg/Image', STATE, rate='wave_height_rate',
+          requires='wave_height_rate'),
+    Topic('wave_height/info', 'nav_msgs/msg/MapMetaData', LATCHED,
+          requires='wave_height_rate'),
+    Topic('hull', 'visualization_msgs/msg/Marker', LATCHED, rate='hull_rate',
+          requires='hull_rate'),
+    Topic('/tf', 'tf2_msgs/msg/TFMessage', TF, rate='publish_rate'),
+    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', STATE, rate='status_period',
+          recorded=False),
+)
+
+SUBSCRIBED: tuple[Topic, ...] = (
+    Topic('target_pose', 'geometry_msgs/msg/PoseStamped', TARGET),
+    Topic('target_velocity', 'geometry_msgs/msg/Twist', TARGET),
+    Topic('target_velocity_stamped', 'geometry_msgs/msg/TwistStamped', TARGET),
+)
+
+PUBLISHED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in PUBLISHED}
+SUBSCRIBED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in SUBSCRIBED}
