@@ -15,7 +15,7 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
   loop over the composition's stages, ``thesis`` rotation), timed over a few solver steps,
   and the kernel in the same rotation mode; their states are compared after those steps.
 
-Targets (issue 3): torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
+Targets: torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
 """
 from __future__ import annotations
 

@@ -3,12 +3,13 @@
 Printed (nothing asserted): construction time of the OceanSurface, time of one
 ``height_grid`` (one real inverse FFT), one ``height_and_rate`` (one complex inverse FFT) and
 one choppy ``height_and_rate`` (batched FFT of 11 fields plus the per-node inversion), time to
-sample 10,000 points with the numpy sampler (``OceanSurface.sample``, bilinear, grid
-cached) and with the numba sampler (``interpolated_heights``: cubic Hermite in time, bilinear in
-space) for points spread over 2 km and for points inside a 150 m x 30 m ship footprint.  Then,
-at the configured sea and ``solver.frame_rate``, the error of the solver's sampler: time
-interpolation (vs bilinear on the exact grid at each sub-step time) and space interpolation
-(vs Tessendorf's sum evaluated mode by mode at the point).
+sample 10,000 points with ``OceanSurface.sample`` (bilinear on the cached grid of that time)
+and with ``interpolated_heights`` (cubic Hermite in time, bilinear in space; both are the
+compiled sampler of ``ship_sim/ocean/sampler.py``) for points spread over 2 km and for points
+inside a 150 m x 30 m ship footprint.  Then, at the configured sea and ``solver.frame_rate``,
+the error of the solver's sampler: time interpolation (vs bilinear on the exact grid at each
+sub-step time) and space interpolation (vs Tessendorf's sum evaluated mode by mode at the
+point).
 """
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ from typing import Callable
 import numpy as np
 
 from ship_sim.config import Config
-from ship_sim.ocean.surface import bilinear, interpolated_heights, OceanSurface
+from ship_sim.ocean.sampler import bilinear, interpolated_heights
+from ship_sim.ocean.surface import OceanSurface
 
 
 def _best(func: Callable[[], object], repeats: int) -> float:
@@ -76,8 +78,8 @@ def run(config: Config, args: argparse.Namespace) -> None:
             t_nb = _best(lambda: interpolated_heights(e0, r0, e1, r1, 2.0, 2.05,
                                                       ocean.cell_size, pts[0], pts[1], 2.02,
                                                       out), repeats)
-            print(f'  10,000 points {label}: numpy sample {t_np * 1e3:.3f} ms, '
-                  f'numba interpolated_height {t_nb * 1e3:.3f} ms '
+            print(f'  10,000 points {label}: OceanSurface.sample {t_np * 1e3:.3f} ms, '
+                  f'interpolated_heights {t_nb * 1e3:.3f} ms '
                   f'({t_nb / 1e4 * 1e9:.0f} ns/point)')
 
     ocean = OceanSurface(config)

@@ -104,13 +104,6 @@ def heading_torque(kp: float, ki: float, kd: float, target_yaw: float, yaw: floa
     return kp * wrap_angle(target_yaw - yaw) + ki * integral - kd * yaw_rate
 
 
-def yaw_of(quaternion) -> float:
-    """Yaw (rad) of an x, y, z, w body->world quaternion: heading of the body x axis."""
-    x, y, z, w = (float(c) for c in quaternion)
-    # first column of the rotation matrix: (R00, R10)
-    return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
-
-
 def angular_damping_factor(fraction: float, steps: float) -> float:
     """Factor on omega after ``steps`` solver steps removing ``fraction`` each: (1 - c)^steps."""
     if fraction >= 1.0:

@@ -2,9 +2,8 @@
 
 A solver step of size ``h`` is a palindromic sequence of *drifts* (position, rotation and ocean
 time advance with the velocities frozen) and *kicks* (velocities change with the positions
-frozen).  The kernel (:mod:`ship_sim.dynamics.kernel`) executes such a sequence; this module
-only builds
-the coefficients.
+frozen).  The kernel (:func:`ship_sim.dynamics.kernel.advance_frame`) executes such a
+sequence; this module only builds the coefficients.
 
 ``'leapfrog'`` (2.13)
     drift h/2, kick h, drift h/2: symmetric, order 2.

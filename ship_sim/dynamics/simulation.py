@@ -24,8 +24,11 @@ from ship_sim.config import Config, PARAMETERS_BY_NAME
 from ship_sim.dynamics import guard
 from ship_sim.dynamics import integrators
 from ship_sim.dynamics import kernel
+from ship_sim.dynamics import layout
 from ship_sim.dynamics.control import control_settings, Targets
+from ship_sim.dynamics.layout import OUT, PARAMS, STATE, TRIANGLE
 from ship_sim.errors import InstabilityError, MeshError, ParameterError
+from ship_sim.geometry import rotation
 from ship_sim.hull.equilibrium import solve_equilibrium
 from ship_sim.hull.loading import Hull, load_hull
 from ship_sim.ocean.surface import OceanSurface
@@ -49,7 +52,7 @@ class ShipState:
 
     def rotation_matrix(self) -> np.ndarray:
         """Body -> world rotation (3, 3)."""
-        return Rotation.from_quat(self.orientation).as_matrix()
+        return rotation.rotation_matrix(self.orientation)
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,7 @@ class _Snapshot:
 
 
 def _quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.array(kernel.quat_multiply(*a, *b))
+    return np.array(rotation.quat_multiply(*a, *b))
 
 
 def _vector(value, name: str, length: int = 3) -> np.ndarray:
@@ -113,23 +116,23 @@ class Simulation:
         area = np.asarray(hull.areas, float)[order]
         faces = np.asarray(hull.faces)[order]
         corners = (np.asarray(hull.vertices, float)[faces] - com) @ axes   # (F, 3, 3)
-        tri = np.zeros((len(area), kernel.TRI_COLS))
-        tri[:, kernel.T_R:kernel.T_R + 3] = r
-        tri[:, kernel.T_AN:kernel.T_AN + 3] = area[:, None] * n
-        tri[:, kernel.T_AM:kernel.T_AM + 3] = area[:, None] * np.cross(r, n)
-        tri[:, kernel.T_AREA] = area
-        tri[:, kernel.T_RADIUS] = np.linalg.norm(corners - r[:, None, :], axis=2).max(axis=1)
-        tri[:, kernel.T_N:kernel.T_N + 3] = n
+        tri = np.zeros((len(area), layout.TRI_COLS))
+        tri[:, TRIANGLE.span('r')] = r
+        tri[:, TRIANGLE.span('an')] = area[:, None] * n
+        tri[:, TRIANGLE.span('am')] = area[:, None] * np.cross(r, n)
+        tri[:, layout.T_AREA] = area
+        tri[:, layout.T_RADIUS] = np.linalg.norm(corners - r[:, None, :], axis=2).max(axis=1)
+        tri[:, TRIANGLE.span('n')] = n
         up = axes[2, :]                                    # model z axis, principal coords
         height = r @ up                                    # sorted ascending (see above)
-        tri[:, kernel.T_KEY_CENTROID] = height
-        lowest = height - tri[:, kernel.T_RADIUS]
-        tri[:, kernel.T_KEY_LOWEST] = np.minimum.accumulate(lowest[::-1])[::-1]
+        tri[:, layout.T_KEY_CENTROID] = height
+        lowest = height - tri[:, layout.T_RADIUS]
+        tri[:, layout.T_KEY_LOWEST] = np.minimum.accumulate(lowest[::-1])[::-1]
         self._up = up
         self._reach = float(np.max(np.linalg.norm(
             corners - (corners @ up)[:, :, None] * up, axis=2)))
         self._tri = np.ascontiguousarray(tri)
-        self._verts = np.ascontiguousarray(corners.reshape(-1, 9))
+        self._verts = np.ascontiguousarray(corners.reshape(-1, layout.VERTEX_COLS))
         self._moments = moments
         self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)
         self._bow = axes[0, :].copy()                      # model x axis, principal coords
@@ -146,50 +149,50 @@ class Simulation:
         ctl = control_settings(cfg, mass, yaw_inertia, self._targets)
         self.frame_rate = float(cfg['solver.frame_rate'])
         substeps = int(cfg['solver.substeps'])
-        rotation = kernel.ROTATION_MODES[cfg['solver.rotation']]
+        rotation_mode = layout.ROTATION_MODES[cfg['solver.rotation']]
         # merging neighbouring half drifts is exact only for the thesis' frozen-omega drift
         # with no trapezoid-integrated heading error
-        merge = rotation == kernel.ROTATION_THESIS and ctl.heading_ki == 0.0
+        merge = rotation_mode == layout.ROTATION_THESIS and ctl.heading_ki == 0.0
         self._drift_coef, self._kick_coef = integrators.stage_coefficients(method, merge)
-        p = np.zeros(kernel.PARAM_SIZE)
-        p[kernel.P_DENSITY] = cfg['density']
-        p[kernel.P_GRAVITY] = cfg['gravity']
-        p[kernel.P_SEA_LEVEL] = self.ocean.sea_level
-        p[kernel.P_STEP] = 1.0 / (self.frame_rate * substeps)
-        p[kernel.P_CELL] = self.ocean.cell_size
-        p[kernel.P_MASS] = mass
-        p[kernel.P_INV_INERTIA:kernel.P_INV_INERTIA + 3] = 1.0 / self._moments
-        p[kernel.P_INERTIA:kernel.P_INERTIA + 3] = self._moments
-        p[kernel.P_FIRST_MOMENT:kernel.P_FIRST_MOMENT + 3] = self._first_moment
-        p[kernel.P_BOW:kernel.P_BOW + 3] = self._bow
-        p[kernel.P_KP:kernel.P_KP + 3] = ctl.kp
-        p[kernel.P_KI:kernel.P_KI + 3] = ctl.ki
-        p[kernel.P_KD:kernel.P_KD + 3] = ctl.kd
-        p[kernel.P_TARGET_POS:kernel.P_TARGET_POS + 3] = ctl.target_position
-        p[kernel.P_TARGET_VEL:kernel.P_TARGET_VEL + 3] = ctl.target_velocity
-        p[kernel.P_INTEGRAL_LIMIT] = ctl.integral_limit
-        p[kernel.P_HEADING_KP] = ctl.heading_kp
-        p[kernel.P_HEADING_KI] = ctl.heading_ki
-        p[kernel.P_HEADING_KD] = ctl.heading_kd
-        p[kernel.P_HEADING_TARGET] = ctl.heading_target
-        p[kernel.P_ANGULAR_DAMPING] = ctl.angular_damping
-        p[kernel.P_LINEAR_DAMPING] = ctl.linear_damping
-        p[kernel.P_BOX_CENTER:kernel.P_BOX_CENTER + 3] = self._box[0]
-        p[kernel.P_BOX_HALF:kernel.P_BOX_HALF + 3] = self._box[1]
-        p[kernel.P_UP:kernel.P_UP + 3] = self._up
-        p[kernel.P_REACH] = self._reach
+        p = np.zeros(layout.PARAM_SIZE)
+        p[layout.P_DENSITY] = cfg['density']
+        p[layout.P_GRAVITY] = cfg['gravity']
+        p[layout.P_SEA_LEVEL] = self.ocean.sea_level
+        p[layout.P_STEP] = 1.0 / (self.frame_rate * substeps)
+        p[layout.P_CELL] = self.ocean.cell_size
+        p[layout.P_MASS] = mass
+        p[PARAMS.span('inv_inertia')] = 1.0 / self._moments
+        p[PARAMS.span('inertia')] = self._moments
+        p[PARAMS.span('first_moment')] = self._first_moment
+        p[PARAMS.span('bow')] = self._bow
+        p[PARAMS.span('kp')] = ctl.kp
+        p[PARAMS.span('ki')] = ctl.ki
+        p[PARAMS.span('kd')] = ctl.kd
+        p[PARAMS.span('target_pos')] = ctl.target_position
+        p[PARAMS.span('target_vel')] = ctl.target_velocity
+        p[layout.P_INTEGRAL_LIMIT] = ctl.integral_limit
+        p[layout.P_HEADING_KP] = ctl.heading_kp
+        p[layout.P_HEADING_KI] = ctl.heading_ki
+        p[layout.P_HEADING_KD] = ctl.heading_kd
+        p[layout.P_HEADING_TARGET] = ctl.heading_target
+        p[layout.P_ANGULAR_DAMPING] = ctl.angular_damping
+        p[layout.P_LINEAR_DAMPING] = ctl.linear_damping
+        p[PARAMS.span('box_center')] = self._box[0]
+        p[PARAMS.span('box_half')] = self._box[1]
+        p[PARAMS.span('up')] = self._up
+        p[layout.P_REACH] = self._reach
         if hasattr(self, '_params'):
-            p[kernel.P_GRID_T0] = self._params[kernel.P_GRID_T0]
-            p[kernel.P_GRID_T1] = self._params[kernel.P_GRID_T1]
-            p[kernel.P_ZMAX] = self._params[kernel.P_ZMAX]
+            p[layout.P_GRID_T0] = self._params[layout.P_GRID_T0]
+            p[layout.P_GRID_T1] = self._params[layout.P_GRID_T1]
+            p[layout.P_ZMAX] = self._params[layout.P_ZMAX]
         self._params = p
-        modes = np.zeros(kernel.MODE_SIZE, dtype=np.int64)
-        modes[kernel.M_SUBSTEPS] = substeps
-        modes[kernel.M_ROTATION] = rotation
-        modes[kernel.M_HYDRO] = kernel.HYDRO_METHODS[cfg['hydrostatics.method']]
-        modes[kernel.M_FLAT] = 1 if self.ocean.is_flat else 0
-        modes[kernel.M_TRAJECTORY] = 1 if ctl.use_trajectory else 0
-        modes[kernel.M_FIXED_VELOCITY] = 1 if ctl.fixed_velocity else 0
+        modes = np.zeros(layout.MODE_SIZE, dtype=np.int64)
+        modes[layout.M_SUBSTEPS] = substeps
+        modes[layout.M_ROTATION] = rotation_mode
+        modes[layout.M_HYDRO] = layout.HYDRO_METHODS[cfg['hydrostatics.method']]
+        modes[layout.M_FLAT] = 1 if self.ocean.is_flat else 0
+        modes[layout.M_TRAJECTORY] = 1 if ctl.use_trajectory else 0
+        modes[layout.M_FIXED_VELOCITY] = 1 if ctl.fixed_velocity else 0
         self._modes = modes
         self._key_times = ctl.trajectory_times
         self._key_pos = ctl.trajectory_positions
@@ -219,46 +222,47 @@ class Simulation:
     # --- state conversion -------------------------------------------------------------------
     def _set_pose(self, position, orientation, velocity, angular_velocity) -> None:
         s = self._state
-        s[kernel.S_POS:kernel.S_POS + 3] = position
+        s[STATE.span('pos')] = position
         quat = np.asarray(orientation, float)
         quat = quat / np.linalg.norm(quat)
-        s[kernel.S_QUAT:kernel.S_QUAT + 4] = _quat_multiply(quat, self._axes_quat)
-        s[kernel.S_VEL:kernel.S_VEL + 3] = velocity
+        s[STATE.span('quat')] = _quat_multiply(quat, self._axes_quat)
+        s[STATE.span('vel')] = velocity
         omega = np.asarray(angular_velocity, float)
-        s[kernel.S_OMEGA:kernel.S_OMEGA + 3] = omega
-        rot = Rotation.from_quat(s[kernel.S_QUAT:kernel.S_QUAT + 4]).as_matrix()
-        s[kernel.S_MOMENTUM:kernel.S_MOMENTUM + 3] = rot @ (self._moments * (rot.T @ omega))
+        s[STATE.span('omega')] = omega
+        # scipy's matrix, as the trajectories always had it (their angular momentum's bits)
+        rot = Rotation.from_quat(s[STATE.span('quat')]).as_matrix()
+        s[STATE.span('momentum')] = rot @ (self._moments * (rot.T @ omega))
 
     def _make_state(self, force: np.ndarray, torque: np.ndarray, wet: float) -> ShipState:
         s = self._state
-        quat = _quat_multiply(s[kernel.S_QUAT:kernel.S_QUAT + 4], self._axes_quat_conj)
+        quat = _quat_multiply(s[STATE.span('quat')], self._axes_quat_conj)
         quat /= np.linalg.norm(quat)
         return ShipState(
             time=self._frame / self.frame_rate, frame=self._frame,
-            position=s[kernel.S_POS:kernel.S_POS + 3].copy(), orientation=quat,
-            velocity=s[kernel.S_VEL:kernel.S_VEL + 3].copy(),
-            angular_velocity=s[kernel.S_OMEGA:kernel.S_OMEGA + 3].copy(),
+            position=s[STATE.span('pos')].copy(), orientation=quat,
+            velocity=s[STATE.span('vel')].copy(),
+            angular_velocity=s[STATE.span('omega')].copy(),
             force=np.array(force, float), torque=np.array(torque, float),
-            angular_momentum=s[kernel.S_MOMENTUM:kernel.S_MOMENTUM + 3].copy(),
+            angular_momentum=s[STATE.span('momentum')].copy(),
             wetted_area=float(wet),
-            pid_integral=s[kernel.S_INTEGRAL:kernel.S_INTEGRAL + 3].copy())
+            pid_integral=s[STATE.span('integral')].copy())
 
     def _evaluate_forces(self) -> ShipState:
         """Hydrostatic force/torque at the current pose and time (no motion)."""
         p = self._params.copy()
-        p[kernel.P_GRID_T0] = self._grid_time
-        p[kernel.P_GRID_T1] = self._grid_time + 1.0
-        p[kernel.P_ZMAX] = self._outside_bound()
+        p[layout.P_GRID_T0] = self._grid_time
+        p[layout.P_GRID_T1] = self._grid_time + 1.0
+        p[layout.P_ZMAX] = self._outside_bound()
         eta, rate = self._grid[0], self._grid[1]
-        out = np.zeros(kernel.OUT_SIZE)
-        self._state[kernel.S_TIME] = self._grid_time
+        out = np.zeros(layout.OUT_SIZE)
+        self._state[layout.S_TIME] = self._grid_time
         kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
                                  eta, rate, eta, rate, out)
-        return self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
-                                out[kernel.O_TORQUE:kernel.O_TORQUE + 3], out[kernel.O_WET_AREA])
+        return self._make_state(out[OUT.span('force')],
+                                out[OUT.span('torque')], out[layout.O_WET_AREA])
 
     def _outside_bound(self) -> float:
-        """Surface bound for triangles outside the kernel's ocean window (see kernel.py).
+        """Surface bound for triangles outside the kernel's ocean window (kernel/window.py).
 
         The window under the hull carries its own tight bound; outside it (a hull moving
         faster than the window's margin) nothing is assumed in a wavy sea.
@@ -279,7 +283,7 @@ class Simulation:
         """Initial state from the configuration, controller integrators zero, ocean time 0."""
         self._targets = Targets()
         self._configure()
-        self._state = np.zeros(kernel.STATE_SIZE)
+        self._state = np.zeros(layout.STATE_SIZE)
         self._frame = 0
         position, orientation = self._initial_pose()
         self._set_pose(position, orientation, self.config['ship.initial_velocity'],
@@ -296,28 +300,28 @@ class Simulation:
         when a frame ends non-finite or absurd; the simulation is then back at the last good
         frame.
         """
-        out = np.zeros(kernel.OUT_SIZE)
+        out = np.zeros(layout.OUT_SIZE)
         for _ in range(int(frames)):
             good = self.snapshot()
             t0 = self._frame / self.frame_rate
             t1 = (self._frame + 1) / self.frame_rate
             end = self._grids(t1)
             p = self._params
-            p[kernel.P_GRID_T0] = t0
-            p[kernel.P_GRID_T1] = t1
-            p[kernel.P_ZMAX] = self._outside_bound()
-            self._state[kernel.S_TIME] = t0
+            p[layout.P_GRID_T0] = t0
+            p[layout.P_GRID_T1] = t1
+            p[layout.P_ZMAX] = self._outside_bound()
+            self._state[layout.S_TIME] = t0
             kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
                                  self._drift_coef, self._kick_coef, self._key_times,
                                  self._key_pos, self._grid[0], self._grid[1], end[0], end[1],
                                  out)
             self._frame += 1
-            self._state[kernel.S_TIME] = t1
+            self._state[layout.S_TIME] = t1
             self._grid = end
             self._grid_time = t1
-            self.state = self._make_state(out[kernel.O_FORCE:kernel.O_FORCE + 3],
-                                          out[kernel.O_TORQUE:kernel.O_TORQUE + 3],
-                                          out[kernel.O_WET_AREA])
+            self.state = self._make_state(out[OUT.span('force')],
+                                          out[OUT.span('torque')],
+                                          out[layout.O_WET_AREA])
             cause = guard.check(self.state, self._limits)
             if cause is not None:
                 self.restore(good)
@@ -349,14 +353,24 @@ class Simulation:
         self._targets = replace(self._targets, **changes)
         self._configure()
 
+    def clear_targets(self) -> None:
+        """Drop the :meth:`set_target` overrides: back to the configured (parameter) targets,
+        fixed or keyframed, keeping the motion (pose, velocities, controller integrals, frame).
+
+        The same as ``snapshot(); reset(); restore(snapshot)``, without the reset's work.
+        """
+        self._targets = Targets()
+        self._configure()
+
     def find_equilibrium(self):
         """Place the ship at calm-water rest (x, y, yaw kept), at rest; return the report."""
+        # scipy's yaw, as the equilibrium pose always had it
         yaw = float(Rotation.from_quat(self.state.orientation).as_euler('xyz')[2])
         report = solve_equilibrium(self.config, self.hull, position=self.state.position,
                                    yaw=yaw)
         self._set_pose(report.position, report.orientation, np.zeros(3), np.zeros(3))
-        self._state[kernel.S_INTEGRAL:kernel.S_INTEGRAL + 3] = 0.0
-        self._state[kernel.S_HEADING] = 0.0
+        self._state[STATE.span('integral')] = 0.0
+        self._state[layout.S_HEADING] = 0.0
         self.state = self._evaluate_forces()
         return report
 
@@ -376,7 +390,7 @@ class Simulation:
 
     def render_vertices(self) -> np.ndarray:
         """Render mesh vertices in the world: p_cm + R (v_model - c_model), thesis (2.6)."""
-        rot = Rotation.from_quat(self.state.orientation).as_matrix()
+        rot = rotation.rotation_matrix(self.state.orientation)
         local = np.asarray(self.hull.render_vertices, float) - self.hull.center_of_mass
         return self.state.position + local @ rot.T
 

@@ -24,8 +24,9 @@ import numpy as np
 from scipy import fft
 
 from ship_sim.config import Config
+from ship_sim.config.checks import check_patch_size
 from ship_sim.errors import ParameterError
-from ship_sim.ocean import spectra
+from ship_sim.ocean import dispersion, sampler, spectra, spreading
 
 #: Each k-cell's variance is the mean of Psi over OVERSAMPLE x OVERSAMPLE points of the cell
 #: (the midpoint rule Psi(k) dk^2 misjudges the few cells under a narrow, directional peak).
@@ -51,7 +52,7 @@ class OceanSurface:
         The spectrum is 'flat' or holds no energy: every grid is exactly zero.
     spectrum : spectra.Spectrum
         Omnidirectional S(omega).
-    spreading : spectra.Spreading
+    spreading : spreading.Spreading
         D(theta, omega), rotated by ``ocean.wind_direction``.
     mode_variance : np.ndarray
         (N, N) ``P(k) = <Psi>_cell dk^2 / 2`` in m^2, fftfreq order; the height variance is
@@ -65,7 +66,7 @@ class OceanSurface:
     """
 
     def __init__(self, config: Config, oversample: int = OVERSAMPLE) -> None:
-        sentence = spectra._check_patch(config)
+        sentence = check_patch_size(config)
         if sentence:
             raise ParameterError(sentence)
         self.config = config
@@ -79,14 +80,14 @@ class OceanSurface:
         self.wind_direction = float(config['ocean.wind_direction'])
         self.choppiness = float(config['ocean.choppiness'])
         self.spectrum = spectra.spectrum_from_config(config)
-        self.spreading = spectra.spreading_from_config(config, self.spectrum)
+        self.spreading = spreading.spreading_from_config(config, self.spectrum)
         self.is_flat = self.spectrum.m0 <= 0.0
 
         dk = 2.0 * math.pi / self.patch_size
         k1 = 2.0 * math.pi * np.fft.fftfreq(n, d=self.cell_size)     # rad/m, fftfreq order
         self.kx, self.ky = np.meshgrid(k1, k1)                       # [i, j] = (k1[j], k1[i])
         self.k = np.hypot(self.kx, self.ky)
-        self.omega = spectra.angular_frequency(self.k, self.depth, self.gravity)
+        self.omega = dispersion.angular_frequency(self.k, self.depth, self.gravity)
 
         if self.is_flat:
             variance = np.zeros((n, n))
@@ -139,9 +140,9 @@ class OceanSurface:
         kx = np.asarray(kx, dtype=np.float64)
         ky = np.asarray(ky, dtype=np.float64)
         k = np.hypot(kx, ky)
-        w = spectra.angular_frequency(k, self.depth, self.gravity)
+        w = dispersion.angular_frequency(k, self.depth, self.gravity)
         theta = np.arctan2(ky, kx) - self.wind_direction
-        cg = spectra.group_velocity(k, self.depth, self.gravity)
+        cg = dispersion.group_velocity(k, self.depth, self.gravity)
         d = self.spreading.density(theta, w, resolution)
         with np.errstate(divide='ignore', invalid='ignore'):
             psi = self.spectrum.density(w) * d * cg / k
@@ -360,62 +361,8 @@ def _height_plus_i_rate(a: np.ndarray, b: np.ndarray, omega: np.ndarray,
     return out
 
 
-def bilinear(grid: np.ndarray, cell: float, x: Any, y: Any) -> np.ndarray:
-    """Bilinear interpolation of a periodic (N, N) grid (row along y) at ``x``, ``y`` (m)."""
-    n = grid.shape[0]
-    u = np.asarray(x, dtype=np.float64) / cell
-    v = np.asarray(y, dtype=np.float64) / cell
-    fu, fv = np.floor(u), np.floor(v)
-    ax, ay = u - fu, v - fv
-    j0 = np.mod(fu, n).astype(np.int64) % n
-    i0 = np.mod(fv, n).astype(np.int64) % n
-    j1 = (j0 + 1) % n
-    i1 = (i0 + 1) % n
-    return ((1.0 - ay) * ((1.0 - ax) * grid[i0, j0] + ax * grid[i0, j1])
-            + ay * ((1.0 - ax) * grid[i1, j0] + ax * grid[i1, j1]))
-
-
-@njit(cache=True, nogil=True)
-def interpolated_height(eta0: np.ndarray, rate0: np.ndarray, eta1: np.ndarray,
-                        rate1: np.ndarray, t0: float, t1: float, cell: float, x: float,
-                        y: float, t: float) -> float:
-    """Surface height (m, excluding sea_level) at world (x, y) and time t in [t0, t1].
-
-    Cubic Hermite in time through (eta0, rate0) at t0 and (eta1, rate1) at t1 (the grids of
-    :meth:`OceanSurface.height_and_rate`), bilinear in space on the periodic grid of cell
-    size ``cell`` (m).  N must be a power of two (the wrap is a bit mask).
-    """
-    n = eta0.shape[0]
-    mask = n - 1
-    h = t1 - t0
-    s = (t - t0) / h if h != 0.0 else 0.0
-    s1 = 1.0 - s
-    h00 = (1.0 + 2.0 * s) * s1 * s1
-    h10 = s * s1 * s1 * h
-    h01 = s * s * (3.0 - 2.0 * s)
-    h11 = -s * s * s1 * h
-    u = x / cell
-    v = y / cell
-    fu = math.floor(u)
-    fv = math.floor(v)
-    ax = u - fu
-    ay = v - fv
-    j0 = np.int64(fu) & mask
-    i0 = np.int64(fv) & mask
-    j1 = (j0 + 1) & mask
-    i1 = (i0 + 1) & mask
-    c00 = h00 * eta0[i0, j0] + h10 * rate0[i0, j0] + h01 * eta1[i0, j0] + h11 * rate1[i0, j0]
-    c01 = h00 * eta0[i0, j1] + h10 * rate0[i0, j1] + h01 * eta1[i0, j1] + h11 * rate1[i0, j1]
-    c10 = h00 * eta0[i1, j0] + h10 * rate0[i1, j0] + h01 * eta1[i1, j0] + h11 * rate1[i1, j0]
-    c11 = h00 * eta0[i1, j1] + h10 * rate0[i1, j1] + h01 * eta1[i1, j1] + h11 * rate1[i1, j1]
-    return (1.0 - ay) * ((1.0 - ax) * c00 + ax * c01) + ay * ((1.0 - ax) * c10 + ax * c11)
-
-
-@njit(cache=True, nogil=True)
-def interpolated_heights(eta0: np.ndarray, rate0: np.ndarray, eta1: np.ndarray,
-                         rate1: np.ndarray, t0: float, t1: float, cell: float, x: np.ndarray,
-                         y: np.ndarray, t: float, out: np.ndarray) -> np.ndarray:
-    """:func:`interpolated_height` at many points, written into ``out`` (no allocation)."""
-    for p in range(x.shape[0]):
-        out[p] = interpolated_height(eta0, rate0, eta1, rate1, t0, t1, cell, x[p], y[p], t)
-    return out
+# The solver's sampler (ship_sim/ocean/sampler.py: the kernel's arithmetic), under the names
+# this module has always offered.
+bilinear = sampler.bilinear
+interpolated_height = sampler.interpolated_height
+interpolated_heights = sampler.interpolated_heights

@@ -12,6 +12,7 @@ import pytest
 from ship_sim.config import Config
 from ship_sim.dynamics import control
 from ship_sim.dynamics.simulation import Simulation
+from ship_sim.geometry.rotation import yaw_from_quaternion
 from ship_sim.hull.loading import load_hull
 
 CALM = {'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
@@ -50,7 +51,7 @@ def test_pid_helpers():
     torque = control.heading_torque(1.0, 0.0, 0.0, math.radians(-170), math.radians(170),
                                     0.0, 0.0)
     assert torque == pytest.approx(math.radians(20.0))
-    assert control.yaw_of([0.0, 0.0, math.sin(0.4), math.cos(0.4)]) == pytest.approx(0.8)
+    assert yaw_from_quaternion([0.0, 0.0, math.sin(0.4), math.cos(0.4)]) == pytest.approx(0.8)
     assert control.angular_damping_factor(0.1, 3) == pytest.approx(0.729)
 
 
@@ -138,7 +139,7 @@ def test_heading_pid_turns_the_ship(box, rotation, gains):
                        'pid.heading.ki': ki, 'pid.heading.kd': kd,
                        'pid.heading.target': 1.0})
     state = sim.step(150)                                    # 15 s
-    assert control.yaw_of(state.orientation) == pytest.approx(1.0, abs=2e-3)
+    assert yaw_from_quaternion(state.orientation) == pytest.approx(1.0, abs=2e-3)
     roll, pitch = state.rotation_matrix()[2, 1], state.rotation_matrix()[2, 0]
     assert abs(roll) < 1e-6 and abs(pitch) < 1e-6
 

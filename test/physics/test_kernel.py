@@ -3,7 +3,8 @@
 - forces and torques: the statics engineer's plain-numpy reference (ship_sim.hull.hydrostatics) on
   a posed hull in a wavy sea, between two grid times, both force methods, with and without
   the kernel's ocean window, across the periodic wrap of the patch;
-- the inlined ocean sampler against ship_sim.ocean.surface.interpolated_height;
+- the kernel's ocean sampling against ship_sim.ocean.surface.interpolated_height (the same
+  compiled sampler, ship_sim.ocean.sampler: equal to the last bit);
 - rotations against scipy; orthonormality and the exact spin angle over 10^5 solver steps;
 - the dry-triangle bound never skips a wet triangle.
 """
@@ -12,6 +13,7 @@ import pathlib
 import subprocess
 import sys
 
+from numba.core.dispatcher import Dispatcher
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -19,8 +21,10 @@ from scipy.spatial.transform import Rotation
 from ship_sim.config import Config
 from ship_sim.dynamics import kernel
 from ship_sim.dynamics.simulation import Simulation
+from ship_sim.geometry import rotation
 from ship_sim.hull.hydrostatics import hull_hydrostatics
 from ship_sim.hull.loading import load_hull
+from ship_sim.ocean import sampler
 from ship_sim.ocean.surface import interpolated_heights
 
 WAVY = {'ocean.spectrum': 'jonswap', 'ocean.significant_wave_height': 1.0,
@@ -53,7 +57,7 @@ def _kernel_load(sim: Simulation, t0: float, t1: float, t: float, method: int,
     state = sim.kernel_inputs()['state'].copy()
     state[kernel.S_TIME] = t
     rot = np.empty((3, 3))
-    acc = np.empty(7)
+    acc = np.empty(kernel.LOAD_SIZE)
     winfo = np.zeros(kernel.WIN_INFO_SIZE)
     tri, verts = sim.kernel_inputs()['tri'], sim._verts
     win = kernel.make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
@@ -62,9 +66,10 @@ def _kernel_load(sim: Simulation, t0: float, t1: float, t: float, method: int,
         winfo[:] = 0.0
         winfo[kernel.W_ZMAX] = params[kernel.P_ZMAX]
     assert (win.size > 0) == window
-    kernel._evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo,
-                     rot, acc)
-    return rot @ acc[0:3], rot @ acc[3:6], acc[6]
+    kernel.evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo,
+                    rot, acc)
+    return (rot @ acc[kernel.LOAD.span('force')], rot @ acc[kernel.LOAD.span('torque')],
+            acc[kernel.L_WET_AREA])
 
 
 def _reference(sim: Simulation, t0: float, t1: float, t: float, method: str):
@@ -113,7 +118,7 @@ def test_kernel_forces_match_numpy_reference(mesh, position, euler, method):
         assert wet == pytest.approx(ref.wetted_area, rel=1e-10)
 
 
-def test_inlined_sampler_equals_ocean_sampler():
+def test_kernel_sampling_equals_ocean_sampler_exactly():
     sim = _posed('builtin:torus', (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     eta0, rate0 = sim.ocean.height_and_rate(1.0)
     eta1, rate1 = sim.ocean.height_and_rate(1.05)
@@ -128,10 +133,10 @@ def test_inlined_sampler_equals_ocean_sampler():
         interpolated_heights(eta0, rate0, eta1, rate1, 1.0, 1.05, sim.ocean.cell_size, x, y,
                              t, expected)
         b = kernel.hermite_basis(params, t)
-        got = np.array([kernel.sample_height(eta0, rate0, eta1, rate1,
-                                             1.0 / sim.ocean.cell_size, *b, xi, yi)
+        got = np.array([sampler.sample_height(eta0, rate0, eta1, rate1,
+                                              1.0 / sim.ocean.cell_size, *b, xi, yi)
                         for xi, yi in zip(x, y)])
-        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13)
+        assert np.array_equal(got, expected)
 
 
 def test_dry_bound_never_skips_a_wet_triangle():
@@ -149,11 +154,9 @@ def test_quaternion_exponential_matches_scipy_rotvec():
     for _ in range(20):
         w = rng.normal(size=3) * rng.choice([1e-9, 1e-3, 1.0, 10.0])
         dt = rng.uniform(-0.3, 0.3)
-        q = np.array(kernel.quat_exp(w[0], w[1], w[2], dt))
+        q = np.array(rotation.quat_exp(w[0], w[1], w[2], dt))
         expected = Rotation.from_rotvec(w * dt).as_matrix()
-        rot = np.empty((3, 3))
-        kernel.quat_to_matrix(q, rot)
-        np.testing.assert_allclose(rot, expected, atol=1e-14)
+        np.testing.assert_allclose(rotation.rotation_matrix(q), expected, atol=1e-14)
 
 
 @pytest.mark.parametrize('rotation', ['thesis', 'momentum'])
@@ -214,7 +217,7 @@ def test_blown_up_state_does_not_crash_the_kernel(method):
 
 
 CACHED_START = (
-    'from ship_sim import kernel\n'
+    'from ship_sim.dynamics import kernel\n'
     'from ship_sim.config import Config\n'
     'from ship_sim.dynamics.simulation import Simulation\n'
     "sim = Simulation(Config({'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat',\n"
@@ -232,3 +235,26 @@ def test_second_start_loads_the_compiled_frame_from_the_cache():
             for _ in range(2)]                # the first one fills the cache if it is cold
     hits, misses = (int(n) for n in runs[1])
     assert hits >= 1 and misses == 0
+
+
+def test_the_cache_is_keyed_to_every_file_the_kernel_inlines(tmp_path):
+    """An edit of any file the kernel is built of recompiles it (numba alone would only look
+    at each function's own file and keep running stale inlined code)."""
+    modules = (kernel.forces, kernel.frame, kernel.rigid, kernel.terms, kernel.window)
+    expected = kernel.caching.sources_digest(
+        [m.__file__ for m in modules] + [kernel.caching.__file__, kernel.layout.__file__,
+                                         kernel.control.__file__, rotation.__file__,
+                                         sampler.__file__])
+    for module in modules:
+        for name, value in vars(module).items():
+            if isinstance(value, Dispatcher):
+                # every compiled function a kernel module uses comes from a digested file
+                assert sys.modules[value.py_func.__module__].__file__ in {
+                    m.__file__ for m in modules + (kernel.control, rotation, sampler)}, name
+                if value.py_func.__module__ == module.__name__:
+                    assert value._cache._cache_file._source_stamp[1] == expected, name
+    one = tmp_path / 'a.py'
+    one.write_text('x = 1\n')
+    before = kernel.caching.sources_digest([str(one)])
+    one.write_text('x = 2\n')
+    assert kernel.caching.sources_digest([str(one)]) != before

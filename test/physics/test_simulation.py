@@ -12,6 +12,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from ship_sim.config import Config
+from ship_sim.dynamics.layout import PARAMS
 from ship_sim.dynamics.simulation import ShipState, Simulation
 from ship_sim.errors import ParameterError
 from ship_sim.hull.loading import load_hull
@@ -133,6 +134,50 @@ def test_reset_and_snapshot_restore_are_exact():
     np.testing.assert_array_equal([sim.step(1).position.copy() for _ in range(5)], first)
     with pytest.raises(ParameterError):
         sim.restore('not a snapshot')
+
+
+PID = {'pid.enabled': True, 'pid.kp': [200.0, 200.0, 0.0], 'pid.ki': [20.0, 20.0, 0.0],
+       'pid.kd': [400.0, 400.0, 0.0], 'pid.target_position': [1.0, -1.0, 0.0],
+       'pid.heading.enabled': True, 'pid.heading.kp': 40.0, 'pid.heading.ki': 2.0,
+       'pid.heading.kd': 30.0, 'pid.heading.target': 0.4}
+
+
+def _run(sim, frames):
+    return np.array([np.concatenate([s.position, s.orientation, s.velocity,
+                                     s.angular_velocity, s.force, s.torque, s.pid_integral])
+                     for s in (sim.step(1) for _ in range(frames))])
+
+
+@pytest.mark.parametrize('keyframes', [False, True])
+def test_clear_targets_is_reset_and_restore_keeping_the_motion(keyframes):
+    """clear_targets() gives exactly what snapshot(); reset(); restore(snapshot) gives."""
+    extra = {'pid.trajectory_times': [0.0, 0.5, 2.0],
+             'pid.trajectory_positions': [0.0, 0.0, 0.0, 1.0, 0.5, 0.0, 2.0, -1.0, 0.0]
+             } if keyframes else {}
+    config = Config({'ship.mesh': 'builtin:torus', **WAVY, **PID, **extra})
+    cleared, reference = Simulation(config), Simulation(config)
+    untouched = Simulation(config)
+    for sim in (cleared, reference, untouched):
+        sim.step(3)
+        sim.set_target(position=[4.0, 3.0, 0.0], velocity=[0.5, 0.0, 0.0], yaw=-1.0)
+        sim.step(3)
+    cleared.clear_targets()
+    snapshot = reference.snapshot()
+    reference.reset()
+    reference.restore(snapshot)
+    assert cleared.state.frame == reference.state.frame == 6
+    for name, value in vars(cleared.state).items():
+        assert np.array_equal(value, getattr(reference.state, name)), name
+    for name, array in cleared.kernel_inputs().items():
+        assert np.array_equal(array, reference.kernel_inputs()[name]), name
+    fresh = Simulation(config).kernel_inputs()        # the configured targets again
+    assert np.array_equal(cleared.kernel_inputs()['modes'], fresh['modes'])
+    for field in ('target_pos', 'target_vel', 'heading_target'):
+        assert np.array_equal(cleared.kernel_inputs()['params'][PARAMS.span(field)],
+                              fresh['params'][PARAMS.span(field)])
+    got, expected = _run(cleared, 5), _run(reference, 5)
+    assert np.array_equal(got.view(np.int64), expected.view(np.int64))
+    assert not np.array_equal(got, _run(untouched, 5))   # the overrides did matter
 
 
 def test_render_vertices_follow_the_rigid_transform():

@@ -219,10 +219,15 @@ def test_numba_sampler_matches_numpy_and_time_interpolation():
     rng = np.random.default_rng(5)
     x, y = rng.uniform(-900, 900, 500), rng.uniform(-900, 900, 500)
     out = np.empty(500)
+    # one sampler (ship_sim.ocean.sampler): at the grid times the Hermite weights are 1 and 0
     at0 = interpolated_heights(e0, r0, e1, r1, t0, t1, ocean.cell_size, x, y, t0, out).copy()
-    np.testing.assert_allclose(at0, bilinear(e0, ocean.cell_size, x, y), atol=1e-13)
+    assert np.array_equal(at0, bilinear(e0, ocean.cell_size, x, y))
     at1 = interpolated_heights(e0, r0, e1, r1, t0, t1, ocean.cell_size, x, y, t1, out).copy()
     np.testing.assert_allclose(at1, ocean.sample(x, y, t1) - ocean.sea_level, atol=1e-13)
+    assert np.array_equal(at1, bilinear(e1, ocean.cell_size, x, y))
+    assert all(interpolated_height(e0, r0, e1, r1, t0, t1, ocean.cell_size, xi, yi, 2.013)
+               == value for xi, yi, value in zip(x[:20], y[:20], interpolated_heights(
+                   e0, r0, e1, r1, t0, t1, ocean.cell_size, x, y, 2.013, out)[:20]))
     worst = 0.0
     for t in np.linspace(t0, t1, 6)[1:-1]:
         mid = interpolated_heights(e0, r0, e1, r1, t0, t1, ocean.cell_size, x, y, t, out)
@@ -236,6 +241,16 @@ def test_numba_sampler_matches_numpy_and_time_interpolation():
     one = interpolated_height(e0, r0, e1, r1, t0, t1, ocean.cell_size, x[0], y[0], 2.02)
     assert one == pytest.approx(float(bilinear(ocean.height_grid(2.02), ocean.cell_size,
                                                x[0], y[0])), abs=1e-5)
+
+
+def test_bilinear_broadcasts_and_refuses_a_grid_it_cannot_wrap():
+    grid = np.arange(16.0).reshape(4, 4)      # node (i, j) = 4 i + j: inside, 4 v + u exactly
+    assert bilinear(grid, 2.0, 1.0, 3.0) == 4.0 * 1.5 + 0.5
+    assert isinstance(bilinear(grid, 2.0, 1.0, 3.0), float)
+    assert bilinear(grid, 2.0, np.zeros((2, 3)), [0.0, 2.0, 4.0]).shape == (2, 3)
+    np.testing.assert_array_equal(bilinear(grid, 2.0, [8.0, -8.0], [0.0, 16.0]), [0.0, 0.0])
+    with pytest.raises(ValueError, match='power of two'):
+        bilinear(np.zeros((6, 6)), 1.0, 0.0, 0.0)
 
 
 def _trochoid(a, k, w, lam, big_x, t):

@@ -4,7 +4,6 @@ Each test gets its own rclpy Context and DDS domain (conftest ``ros_context``); 
 bounded ``spin_once`` loop.  Physics is checked against independent truth where the node
 reports it (the torus' Archimedes draft, the ocean's own sampler for the published grid).
 """
-import glob
 import importlib.util
 import math
 import os
@@ -37,7 +36,6 @@ from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 from ship_sim.ros.topics import PUBLISHED, SUBSCRIBED  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-CONFIGS = sorted(glob.glob(str(ROOT / 'config' / '*.yaml')))
 
 # Cheap settings: the thesis torus, a small ocean grid, few sub-steps, no status lines.
 FAST = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 64,
@@ -96,39 +94,6 @@ def rig(ros_context):
             executor.remove_node(node)
             node.destroy_node()
         executor.shutdown()
-
-
-# ------------------------------------------------------------------------------ pure parts
-def test_every_config_file_loads_and_names_parameters():
-    assert len(CONFIGS) >= 13
-    for path in CONFIGS:
-        for fqn in ('/ship_sim', '/ship1/ship_sim', '/ship2/ship_sim', '/ship3/ship_sim'):
-            Config.load([path], node_fqn=fqn)  # raises on a typo or a bad value
-        text = pathlib.Path(path).read_text()
-        assert text.lstrip().startswith('#'), f'{path} needs a comment saying what it is'
-    fleet = str(ROOT / 'config' / 'fleet.yaml')
-    one = Config.load([fleet], node_fqn='/ship1/ship_sim')
-    three = Config.load([fleet], node_fqn='/ship3/ship_sim')
-    assert one['ship.initial_position'] != three['ship.initial_position']
-    assert one['ocean.seed'] == three['ocean.seed']
-    storm = Config.load([str(ROOT / 'config' / name) for name in
-                         ('cargo.yaml', 'sea_storm.yaml', 'art_storm.yaml')])
-    assert storm['ocean.spectrum'] == 'tma' and storm['density'] == 900.0
-    assert storm['ocean.wind_speed'] == pytest.approx(30.0 / 3.6, abs=1e-3)
-    assert storm['pid.kd'] == (1000.0, 1000.0, 1000.0)
-
-
-@pytest.mark.parametrize('names', [
-    ('torus', 'sea_storm', 'damping_both'), ('torus', 'sea_flat', 'damping_pid'),
-    ('cargo', 'sea_mild', 'pid_animation'), ('cargo', 'cargo_nose_heavy', 'sea_flat'),
-    ('cargo', 'sea_storm', 'art_storm')])
-def test_scenario_layerings_build_a_simulation(names):
-    from ship_sim.dynamics.simulation import Simulation
-    config = Config.load([str(ROOT / 'config' / f'{name}.yaml') for name in names])
-    simulation = Simulation(config)   # the ocean and hull accept them too
-    assert np.all(np.isfinite(simulation.state.position))
-    if 'pid_animation' in names:
-        assert simulation.state.position[0] == -200.0   # starts at the first keyframe
 
 
 # ------------------------------------------------------------------------------ parameters

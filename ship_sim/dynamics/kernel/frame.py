@@ -1,0 +1,107 @@
+"""The frame driver: all solver sub-steps x all triangles of one frame in ONE compiled call.
+
+:func:`advance_frame` advances the rigid body by ``substeps`` solver steps of size ``h``;
+each solver step is the palindromic drift/kick sequence of
+:func:`ship_sim.dynamics.integrators.stage_coefficients` (leapfrog 2.13, composition 2.14,
+composition6): a drift (:func:`ship_sim.dynamics.kernel.rigid.drift`, with the controller's
+error integrals over it), then a kick framed by two half velocity flows
+(:func:`ship_sim.dynamics.kernel.terms.velocity_flow`).  The kick's forces at the frozen pose
+and time: the pressure load (:mod:`ship_sim.dynamics.kernel.forces`, thesis 2.19), gravity
+with its per-centroid torque, the PID position and integral terms and the heading torque.
+"""
+from __future__ import annotations
+
+from numba import njit
+import numpy as np
+
+from ship_sim.dynamics.kernel.forces import evaluate, make_window, report_load
+from ship_sim.dynamics.kernel.rigid import apply_load, drift, sync_angular
+from ship_sim.dynamics.kernel.terms import (control, integrals_after, integrals_before,
+                                            switches, velocity_flow)
+from ship_sim.dynamics.layout import (C_FORCE, C_TORQUE_Z, CONTROL_SIZE, L_FORCE, L_TORQUE,
+                                      LOAD_SIZE, M_SUBSTEPS, O_EVALUATIONS, P_FIRST_MOMENT,
+                                      P_GRAVITY, P_MASS, P_STEP, WIN_INFO_SIZE)
+from ship_sim.geometry.rotation import rotate
+
+
+@njit(cache=True, inline='always')
+def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc,
+          forcing):
+    """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11).
+
+    ``forcing``: the controller's force and yaw torque (:data:`ship_sim.dynamics.layout.
+    CONTROL`, zero when it is off).
+    """
+    evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
+    g = params[P_GRAVITY]
+    fx, fy, fz = rotate(rot, acc[L_FORCE], acc[L_FORCE + 1], acc[L_FORCE + 2])
+    fz -= params[P_MASS] * g
+    tx, ty, tz = rotate(rot, acc[L_TORQUE], acc[L_TORQUE + 1], acc[L_TORQUE + 2])
+    # per-centroid gravity torque: (R sum m_a r_a) x (0, 0, -g)  (~0 about the COM)
+    sx, sy, _ = rotate(rot, params[P_FIRST_MOMENT], params[P_FIRST_MOMENT + 1],
+                       params[P_FIRST_MOMENT + 2])
+    tx += -sy * g
+    ty += sx * g
+    fx += forcing[C_FORCE]               # PID position + integral terms (zero when off)
+    fy += forcing[C_FORCE + 1]
+    fz += forcing[C_FORCE + 2]
+    tz += forcing[C_TORQUE_Z]            # heading torque
+    apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz)
+
+
+@njit(cache=True, nogil=True)
+def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_times, key_pos,
+                  eta0, rate0, eta1, rate1, out):
+    """Advance ``state`` in place by ``modes[M_SUBSTEPS]`` solver steps; fill ``out``.
+
+    ``state``, ``tri`` (F rows), ``verts`` (F rows), ``params``, ``modes`` (int64) and ``out``
+    are packed as :mod:`ship_sim.dynamics.layout` declares; ``drift_coef``/``kick_coef`` the
+    stage coefficients of one solver step, ``key_times`` (K,) / ``key_pos`` (K, 3) the
+    keyframe trajectory, ``eta*``/``rate*`` the ocean grids at P_GRID_T0 / P_GRID_T1
+    (excluding sea level).  ``out`` gets the hydrostatic force and torque about the COM
+    (world) at the end state.  Releases the GIL (several simulations can run in threads).
+    """
+    rot = np.empty((3, 3))
+    acc = np.empty(LOAD_SIZE)
+    tp = np.empty(3)
+    tv = np.empty(3)
+    forcing = np.zeros(CONTROL_SIZE)
+    winfo = np.zeros(WIN_INFO_SIZE)
+    win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
+    h = params[P_STEP]
+    n_stage = drift_coef.shape[0]
+    evaluations = 0
+    # The guards are loop-invariant, so the compiler hoists them and a switched-off
+    # controller costs nothing in the loop.
+    need_integral, need_heading_integral, need_control, need_flow = switches(params)
+    sync_angular(state, params, modes, rot)
+    for _ in range(modes[M_SUBSTEPS]):
+        for k in range(n_stage):
+            dc = drift_coef[k]
+            if dc != 0.0:
+                dt = dc * h
+                e0 = 0.0
+                if need_integral:
+                    e0 = integrals_before(state, dt, params, modes, key_times, key_pos, rot,
+                                          tp, tv)
+                drift(state, dt, params, modes, rot)
+                if need_heading_integral:
+                    integrals_after(state, dt, params, rot, e0)
+            kc = kick_coef[k]
+            if kc != 0.0:
+                half = 0.5 * kc
+                if need_flow:
+                    velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
+                                  rot, tp, tv)
+                if need_control:
+                    control(state, params, modes, key_times, key_pos, rot, tp, tv, forcing)
+                _kick(state, kc * h, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                      winfo, rot, acc, forcing)
+                if need_flow:
+                    velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
+                                  rot, tp, tv)
+                evaluations += 1
+    sync_angular(state, params, modes, rot)
+    evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
+    report_load(rot, acc, out)
+    out[O_EVALUATIONS] = float((evaluations + 1) * tri.shape[0])

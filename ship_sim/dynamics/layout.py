@@ -1,0 +1,287 @@
+"""The packed arrays the compiled kernel reads and writes: one declaration per layout.
+
+Each layout is a list of named fields with their sizes; the offsets are generated from it
+(fields in declaration order, no gaps, no overlap) and bound to plain module-level integers
+(``S_POS``, ``P_MASS``, ...), which numba freezes into the compiled code as constants.  The
+Simulation (:mod:`ship_sim.dynamics.simulation`) packs the arrays with these names and the
+kernel (:mod:`ship_sim.dynamics.kernel`) unpacks them with the same names; nothing else
+numbers a slot.
+
+- ``STATE`` (``S_``): the rigid body, the controller integrals and the time, float64;
+- ``TRIANGLE`` (``T_``): one row of the triangle table (principal body frame), float64;
+- ``VERTEX`` (``V_``): one row of the vertex table, the triangle's corners, float64;
+- ``PARAMS`` (``P_``): physical constants, solver step, controller, hull box, float64;
+- ``MODES`` (``M_``): integer switches, int64;
+- ``OUT`` (``O_``): what a frame reports, float64;
+- ``WINDOW`` (``W_``): the ocean window of a frame (kernel-internal), float64;
+- ``LOAD`` (``L_``): the body-frame pressure load of one evaluation (kernel-internal);
+- ``CONTROL`` (``C_``): the controller's force and yaw torque (kernel-internal).
+
+Each layout's size has a constant too: ``STATE_SIZE``, ``TRI_COLS``, ``VERTEX_COLS``,
+``PARAM_SIZE``, ``MODE_SIZE``, ``OUT_SIZE``, ``WIN_INFO_SIZE``, ``LOAD_SIZE``,
+``CONTROL_SIZE`` (:data:`LAYOUTS`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Field:
+    """One named slot range of a packed vector: ``size`` consecutive entries."""
+
+    name: str
+    size: int
+    doc: str
+
+
+class Layout:
+    """Fields laid out one after another in declaration order; offsets and size derived.
+
+    ``prefix`` is the prefix of the module constants bound to the offsets (``S_`` for
+    ``STATE``): field ``pos`` of ``STATE`` is the constant ``S_POS``.
+    """
+
+    def __init__(self, name: str, prefix: str, fields: tuple[Field, ...]) -> None:
+        self.name = name
+        self.prefix = prefix
+        self.fields = tuple(fields)
+        offsets = {}
+        offset = 0
+        for field in self.fields:
+            if field.name in offsets:
+                raise ValueError(f'layout {name}: field {field.name!r} declared twice')
+            if field.size < 1:
+                raise ValueError(f'layout {name}: field {field.name!r} needs a positive size')
+            offsets[field.name] = offset
+            offset += field.size
+        self._offsets = offsets
+        self.size = offset
+
+    def offset(self, name: str) -> int:
+        """First index of field ``name``."""
+        return self._offsets[name]
+
+    def span(self, name: str) -> slice:
+        """The slice of field ``name`` (for numpy packing: ``state[STATE.span('pos')]``)."""
+        start = self._offsets[name]
+        return slice(start, start + self.field(name).size)
+
+    def field(self, name: str) -> Field:
+        for field in self.fields:
+            if field.name == name:
+                return field
+        raise KeyError(name)
+
+    def constants(self) -> dict[str, int]:
+        """Constant name -> offset for every field, e.g. ``{'S_POS': 0, 'S_QUAT': 3, ...}``."""
+        return {self.prefix + name.upper(): offset for name, offset in self._offsets.items()}
+
+
+# --- integer codes (no string dispatch in the hot loop) -------------------------------------
+ROTATION_THESIS = 0
+ROTATION_MOMENTUM = 1
+ROTATION_MODES = {'thesis': ROTATION_THESIS, 'momentum': ROTATION_MOMENTUM}
+HYDRO_CENTROID = 0
+HYDRO_CLIPPED = 1
+HYDRO_METHODS = {'centroid': HYDRO_CENTROID, 'clipped': HYDRO_CLIPPED}
+
+# --- state vector ---------------------------------------------------------------------------
+STATE = Layout('state', 'S_', (
+    Field('pos', 3, 'COM, world, m'),
+    Field('quat', 4, 'principal-frame -> world unit quaternion x, y, z, w'),
+    Field('vel', 3, 'COM velocity, world, m/s'),
+    Field('omega', 3, 'angular velocity, world, rad/s'),
+    Field('momentum', 3, 'angular momentum about the COM, world, kg m^2/s'),
+    Field('integral', 3, 'PID error integral, m s'),
+    Field('heading', 1, 'heading error integral, rad s'),
+    Field('time', 1, 'simulation (ocean) time, s'),
+))
+S_POS = STATE.offset('pos')
+S_QUAT = STATE.offset('quat')
+S_VEL = STATE.offset('vel')
+S_OMEGA = STATE.offset('omega')
+S_MOMENTUM = STATE.offset('momentum')
+S_INTEGRAL = STATE.offset('integral')
+S_HEADING = STATE.offset('heading')
+S_TIME = STATE.offset('time')
+STATE_SIZE = STATE.size
+
+# --- triangle table columns (principal body frame, relative to the COM) ---------------------
+TRIANGLE = Layout('triangle', 'T_', (
+    Field('r', 3, 'centroid offset r_a,init, m'),
+    Field('an', 3, 'A n, m^2'),
+    Field('am', 3, 'A (r x n), m^3'),
+    Field('area', 1, 'A, m^2'),
+    Field('radius', 1, 'max distance of a vertex from the centroid, m'),
+    Field('n', 3, 'unit normal'),
+    Field('key_centroid', 1, 'centroid height along the model z axis above the COM (rows '
+                             'sorted by it)'),
+    Field('key_lowest', 1, 'min over this and all later rows of (that height - radius)'),
+))
+T_R = TRIANGLE.offset('r')
+T_AN = TRIANGLE.offset('an')
+T_AM = TRIANGLE.offset('am')
+T_AREA = TRIANGLE.offset('area')
+T_RADIUS = TRIANGLE.offset('radius')
+T_N = TRIANGLE.offset('n')
+T_KEY_CENTROID = TRIANGLE.offset('key_centroid')
+T_KEY_LOWEST = TRIANGLE.offset('key_lowest')
+TRI_COLS = TRIANGLE.size
+
+# --- vertex table columns: the triangle's corners (principal frame, relative to the COM) ----
+VERTEX = Layout('vertex', 'V_', (
+    Field('corner0', 3, 'first corner, m'),
+    Field('corner1', 3, 'second corner, m'),
+    Field('corner2', 3, 'third corner, m'),
+))
+V_CORNER0 = VERTEX.offset('corner0')
+V_CORNER1 = VERTEX.offset('corner1')
+V_CORNER2 = VERTEX.offset('corner2')
+VERTEX_COLS = VERTEX.size
+
+# --- parameter vector -----------------------------------------------------------------------
+PARAMS = Layout('params', 'P_', (
+    Field('density', 1, 'kg/m^3'),
+    Field('gravity', 1, 'm/s^2'),
+    Field('sea_level', 1, 'm'),
+    Field('step', 1, 'solver step h, s'),
+    Field('grid_t0', 1, 'time of eta0/rate0, s'),
+    Field('grid_t1', 1, 'time of eta1/rate1, s'),
+    Field('cell', 1, 'ocean cell size L/N, m'),
+    Field('zmax', 1, 'world height above which no triangle outside the window can be wet, m'),
+    Field('mass', 1, 'kg'),
+    Field('inv_inertia', 3, 'principal moments^-1, 1/(kg m^2)'),
+    Field('inertia', 3, 'principal moments, kg m^2'),
+    Field('first_moment', 3, 'sum m_a r_a (principal frame), kg m (~0: gravity torque)'),
+    Field('bow', 3, 'model x axis in the principal frame'),
+    Field('kp', 3, 'N/m'),
+    Field('ki', 3, 'N/(m s)'),
+    Field('kd', 3, 'N s/m'),
+    Field('target_pos', 3, 'm'),
+    Field('target_vel', 3, 'm/s'),
+    Field('integral_limit', 1, 'm s (0 = none)'),
+    Field('heading_kp', 1, 'N m/rad'),
+    Field('heading_ki', 1, 'N m/(rad s)'),
+    Field('heading_kd', 1, 'N m s/rad'),
+    Field('heading_target', 1, 'rad'),
+    Field('angular_damping', 1, 'fraction per solver step'),
+    Field('linear_damping', 1, '1/s'),
+    Field('box_center', 3, "centre of the hull's bounding box, principal frame, m"),
+    Field('box_half', 3, 'its half extents, m'),
+    Field('up', 3, 'the model z axis in the principal frame'),
+    Field('reach', 1, 'max distance of a hull point from the model z axis through the COM, m'),
+))
+P_DENSITY = PARAMS.offset('density')
+P_GRAVITY = PARAMS.offset('gravity')
+P_SEA_LEVEL = PARAMS.offset('sea_level')
+P_STEP = PARAMS.offset('step')
+P_GRID_T0 = PARAMS.offset('grid_t0')
+P_GRID_T1 = PARAMS.offset('grid_t1')
+P_CELL = PARAMS.offset('cell')
+P_ZMAX = PARAMS.offset('zmax')
+P_MASS = PARAMS.offset('mass')
+P_INV_INERTIA = PARAMS.offset('inv_inertia')
+P_INERTIA = PARAMS.offset('inertia')
+P_FIRST_MOMENT = PARAMS.offset('first_moment')
+P_BOW = PARAMS.offset('bow')
+P_KP = PARAMS.offset('kp')
+P_KI = PARAMS.offset('ki')
+P_KD = PARAMS.offset('kd')
+P_TARGET_POS = PARAMS.offset('target_pos')
+P_TARGET_VEL = PARAMS.offset('target_vel')
+P_INTEGRAL_LIMIT = PARAMS.offset('integral_limit')
+P_HEADING_KP = PARAMS.offset('heading_kp')
+P_HEADING_KI = PARAMS.offset('heading_ki')
+P_HEADING_KD = PARAMS.offset('heading_kd')
+P_HEADING_TARGET = PARAMS.offset('heading_target')
+P_ANGULAR_DAMPING = PARAMS.offset('angular_damping')
+P_LINEAR_DAMPING = PARAMS.offset('linear_damping')
+P_BOX_CENTER = PARAMS.offset('box_center')
+P_BOX_HALF = PARAMS.offset('box_half')
+P_UP = PARAMS.offset('up')
+P_REACH = PARAMS.offset('reach')
+PARAM_SIZE = PARAMS.size
+
+# --- integer mode vector --------------------------------------------------------------------
+MODES = Layout('modes', 'M_', (
+    Field('substeps', 1, 'solver steps per frame'),
+    Field('rotation', 1, 'ROTATION_THESIS or ROTATION_MOMENTUM'),
+    Field('hydro', 1, 'HYDRO_CENTROID or HYDRO_CLIPPED'),
+    Field('flat', 1, '1: calm water, the ocean is not sampled'),
+    Field('trajectory', 1, '1: keyframe target'),
+    Field('fixed_velocity', 1, '1: target velocity fixed even with a trajectory'),
+))
+M_SUBSTEPS = MODES.offset('substeps')
+M_ROTATION = MODES.offset('rotation')
+M_HYDRO = MODES.offset('hydro')
+M_FLAT = MODES.offset('flat')
+M_TRAJECTORY = MODES.offset('trajectory')
+M_FIXED_VELOCITY = MODES.offset('fixed_velocity')
+MODE_SIZE = MODES.size
+
+# --- output vector --------------------------------------------------------------------------
+OUT = Layout('out', 'O_', (
+    Field('force', 3, "hydrostatic pressure force at the frame's end, world, N"),
+    Field('torque', 3, 'its torque about the COM, world, N m'),
+    Field('wet_area', 1, 'wetted area, m^2'),
+    Field('evaluations', 1, "triangle evaluations done (the frame's force passes x "
+                            'triangles)'),
+))
+O_FORCE = OUT.offset('force')
+O_TORQUE = OUT.offset('torque')
+O_WET_AREA = OUT.offset('wet_area')
+O_EVALUATIONS = OUT.offset('evaluations')
+OUT_SIZE = OUT.size
+
+# --- the ocean window: the grid nodes under the hull, time-interpolated once per evaluation --
+WINDOW = Layout('window', 'W_', (
+    Field('j0', 1, 'first window column (unwrapped grid index)'),
+    Field('i0', 1, 'first window row'),
+    Field('nx', 1, 'window columns'),
+    Field('ny', 1, 'window rows'),
+    Field('use', 1, '1: the window holds the time-interpolated heights of the current '
+                    'evaluation'),
+    Field('zmax_frame', 1, 'bound on the surface (incl. sea level) inside the window for the '
+                           'frame'),
+    Field('zmax', 1, 'bound for the current evaluation inside the window'),
+))
+W_J0 = WINDOW.offset('j0')
+W_I0 = WINDOW.offset('i0')
+W_NX = WINDOW.offset('nx')
+W_NY = WINDOW.offset('ny')
+W_USE = WINDOW.offset('use')
+W_ZMAX_FRAME = WINDOW.offset('zmax_frame')
+W_ZMAX = WINDOW.offset('zmax')
+WIN_INFO_SIZE = WINDOW.size
+
+# --- the pressure load of one evaluation, principal body frame ------------------------------
+LOAD = Layout('load', 'L_', (
+    Field('force', 3, 'pressure force, body frame, N'),
+    Field('torque', 3, 'its torque about the COM, body frame, N m'),
+    Field('wet_area', 1, 'wetted area, m^2'),
+))
+L_FORCE = LOAD.offset('force')
+L_TORQUE = LOAD.offset('torque')
+L_WET_AREA = LOAD.offset('wet_area')
+LOAD_SIZE = LOAD.size
+
+# --- the controller's output at the current pose --------------------------------------------
+CONTROL = Layout('control', 'C_', (
+    Field('force', 3, 'PID position + integral force, world, N'),
+    Field('torque_z', 1, 'heading torque about world z, N m'),
+))
+C_FORCE = CONTROL.offset('force')
+C_TORQUE_Z = CONTROL.offset('torque_z')
+CONTROL_SIZE = CONTROL.size
+
+#: Every layout, with the name of its size constant.
+LAYOUTS = {'STATE_SIZE': STATE, 'TRI_COLS': TRIANGLE, 'VERTEX_COLS': VERTEX,
+           'PARAM_SIZE': PARAMS, 'MODE_SIZE': MODES, 'OUT_SIZE': OUT, 'WIN_INFO_SIZE': WINDOW,
+           'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL}
+
+__all__ = (['Field', 'Layout', 'LAYOUTS', 'HYDRO_CENTROID', 'HYDRO_CLIPPED', 'HYDRO_METHODS',
+            'ROTATION_MOMENTUM', 'ROTATION_MODES', 'ROTATION_THESIS', 'STATE', 'TRIANGLE',
+            'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL']
+           + list(LAYOUTS)
+           + [name for layout in LAYOUTS.values() for name in layout.constants()])
