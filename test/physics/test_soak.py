@@ -4,7 +4,7 @@
 keep the solver's rotation orthonormal to 1e-9 and the mechanical energy within 1e-3 of the
 energy of the motion (the reference potential is the numpy clipping of
 :mod:`ship_sim.hull.hydrostatics`, independent of the kernel); the Python heap does not grow
-over the frames.  The node's soak is in ``test/ros/test_soak.py``; the long version with its
+over the frames.  The node's soak is in ``test/ros/test_node_soak.py``; the long version with its
 figures is ``ship-sim bench --suite soak`` (``docs/robustness.md``, "Long runs and load").
 """
 import tracemalloc
