@@ -7,7 +7,7 @@ Each ship is a ``ship_sim_node`` process named ``ship_sim`` in namespace ``/ship
 ``/shipK/ship_sim/reset``, ...; ``config/fleet.yaml`` gives every node the ``/**`` section
 (hull, ocean, seed, solver: the shared sea) and each ``/shipK/ship_sim`` section its own start.
 No message passes between the ships: identical parameters and seed give identical waves at
-equal stamps, on one machine or many (README "Robustness, determinism and fleets").
+equal stamps, on one machine or many (`docs/robustness.md`, "Fleets: many ships, one sea").
 
 Arguments:
 

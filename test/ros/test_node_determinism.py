@@ -4,7 +4,7 @@ A ``ship_sim_node`` process, paused, reset and advanced frame by frame with ``~/
 publishes at frame N exactly the float64 pose ``ship-sim run`` wrote for frame N (with the
 settings of ``test/e2e/test_determinism.py``, where two runs are compared with each other).
 Real-time pacing decides how many frames run per wall second, never their content; that is
-why the node comparison steps by service (README "Robustness, determinism and fleets").
+why the node comparison steps by service (``docs/robustness.md``, "Determinism").
 """
 import os
 import pathlib

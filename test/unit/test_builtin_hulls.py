@@ -121,7 +121,7 @@ def test_cargo_is_mirror_symmetric(cargo):
 
 
 def test_cargo_has_a_flat_deck_and_an_aft_deckhouse(cargo):
-    """Issue 3: a deck, and a deckhouse (16 x 18 x 12 m, README) on the aft part of it."""
+    """A deck, and a deckhouse (16 x 18 x 12 m, docs/physics.md) on the aft part of it."""
     verts = np.asarray(cargo.vertices)
     centroids, normals, areas = triangle_geometry(verts, np.asarray(cargo.faces))
     lo, hi = verts.min(axis=0), verts.max(axis=0)
