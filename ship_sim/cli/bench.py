@@ -1,8 +1,9 @@
 """``ship-sim bench``: run benchmark suites side by side.
 
 A suite is a module of :mod:`ship_sim.benchmarks` (the ROS-free ones: ocean, dynamics) or of
-``ship_sim.ros.benchmarks`` (those that start nodes); the latter package is searched only
-where it exists and rclpy is installed, and is left out quietly otherwise.  Each suite module
+``ship_sim.ros.benchmarks`` (those that start nodes); the latter suites run only where rclpy
+is installed (``--help`` lists every suite on every machine; naming a ROS suite where rclpy is
+missing is one sentence saying so).  Each suite module
 defines ``run(config, args) -> None`` and prints what it measured (times and ratios measured
 in the same run); nothing is asserted, since timings on a shared machine are noisy.
 """
@@ -36,6 +37,18 @@ def _suites_in(package: str) -> list[str]:
     return [m.name for m in pkgutil.iter_modules(module.__path__) if not m.ispkg]
 
 
+def suite_names(package: str) -> list[str]:
+    """Module names in ``package`` found on disk, without importing them (nor rclpy)."""
+    try:
+        spec = importlib.util.find_spec(package)
+    except ImportError:
+        return []
+    if spec is None or not spec.submodule_search_locations:
+        return []
+    return sorted(m.name for m in pkgutil.iter_modules(spec.submodule_search_locations)
+                  if not m.ispkg)
+
+
 def available_suites() -> dict[str, str]:
     """Suite name -> module, sorted by name (the first package wins a name in both)."""
     suites: dict[str, str] = {}
@@ -46,11 +59,14 @@ def available_suites() -> dict[str, str]:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    # The help is the same on every machine (docs/cli.md is generated from it).
+    every = sorted({name for package in SUITE_PACKAGES for name in suite_names(package)})
     parser.add_argument('--suite', action='append', default=[], metavar='NAME[,NAME]',
                         help='Run only these suites (repeatable, or comma-separated): '
-                             + ', '.join(available_suites())
-                             + f'. The suites of {ROS_PACKAGE} are listed only where that '
-                               'package and rclpy are installed.')
+                             + ', '.join(every) + '; '
+                             + ', '.join(suite_names(ROS_PACKAGE))
+                             + ' start ROS 2 nodes and need rclpy. Default: every suite '
+                               'this machine can run.')
     parser.add_argument('--quick', action='store_true',
                         help='Shorter measurements (smoke test; numbers are noisier).')
 
@@ -60,6 +76,10 @@ def run(args: argparse.Namespace, config: Config) -> int:
     names = [n.strip() for text in args.suite for n in text.split(',') if n.strip()]
     names = names or list(suites)
     unknown = sorted(set(names) - set(suites))
+    needs_ros = [name for name in unknown if name in suite_names(ROS_PACKAGE)]
+    if needs_ros:
+        raise ShipSimError(f"--suite {', '.join(needs_ros)} starts ROS 2 nodes and needs "
+                           'rclpy, which is not installed here.')
     if unknown:
         raise ShipSimError(f"--suite expects one of {', '.join(suites)}, "
                            f"got {', '.join(unknown)}.")

@@ -93,8 +93,10 @@ def test_bench_leaves_the_ros_suites_out_quietly_without_rclpy(fake_ros_suites):
     fake_ros_suites.setattr(bench, '_rclpy_installed', lambda: False)
     suites = bench.available_suites()
     assert 'ping' not in suites and 'ocean' in suites
-    with pytest.raises(ShipSimError, match='--suite expects one of .*got ping'):
+    with pytest.raises(ShipSimError, match='--suite ping starts ROS 2 nodes and needs rclpy'):
         bench.run(argparse.Namespace(suite=['ping'], quick=True), Config())
+    with pytest.raises(ShipSimError, match='--suite expects one of .*got nope'):
+        bench.run(argparse.Namespace(suite=['nope'], quick=True), Config())
 
 
 def test_bench_leaves_a_missing_ros_package_out_quietly(monkeypatch):
@@ -103,3 +105,16 @@ def test_bench_leaves_a_missing_ros_package_out_quietly(monkeypatch):
     monkeypatch.setattr(bench, 'ROS_PACKAGE', 'ship_sim.ros.no_such_benchmarks')
     monkeypatch.setattr(bench, '_rclpy_installed', lambda: True)
     assert 'ocean' in bench.available_suites()
+
+
+def test_bench_help_is_the_same_with_and_without_rclpy(monkeypatch):
+    # docs/cli.md is generated from the help: it must not depend on the machine.
+    def help_text() -> str:
+        parser = argparse.ArgumentParser()
+        bench.add_arguments(parser)
+        return parser.format_help()
+    monkeypatch.setattr(bench, '_rclpy_installed', lambda: True)
+    with_ros = help_text()
+    monkeypatch.setattr(bench, '_rclpy_installed', lambda: False)
+    assert help_text() == with_ros
+    assert 'node' in with_ros and 'ocean' in with_ros
