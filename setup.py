@@ -43,6 +43,7 @@ setup(
         'matplotlib>=3.7',
         'tqdm>=4.60',
         'rosbags>=0.10',
+        'pymap3d>=3.0',  # the simulated GNSS: world ENU -> WGS-84 geodetic (enu2geodetic)
     ],
     extras_require={
         'ros': ros_wheels,

@@ -92,6 +92,29 @@ def check_patch_size(values: Mapping[str, Any]) -> Optional[str]:
     return None
 
 
+def check_gps_datum(values: Mapping[str, Any]) -> Optional[str]:
+    """Refuse a GNSS datum whose latitude or longitude is off the globe."""
+    latitude, longitude, _ = values['gps.datum']
+    if not -90.0 <= latitude <= 90.0:
+        return ("parameter 'gps.datum' expects a latitude within [-90, 90] degrees, got "
+                f'{latitude:g}.')
+    if not -180.0 <= longitude <= 180.0:
+        return ("parameter 'gps.datum' expects a longitude within [-180, 180] degrees, got "
+                f'{longitude:g}.')
+    return None
+
+
+def check_sensor_rates(values: Mapping[str, Any]) -> Optional[str]:
+    """Refuse an enabled sensor sampling faster than the frames it samples."""
+    # one reading per frame at most: the noise sigma = density * sqrt(rate) assumes the rate
+    for sensor in ('imu', 'gps'):
+        rate, frame_rate = values[f'{sensor}.rate'], values['solver.frame_rate']
+        if values[f'{sensor}.enabled'] and rate > frame_rate:
+            return (f"parameter '{sensor}.rate' expects at most solver.frame_rate "
+                    f'({frame_rate:g} Hz), got {rate:g} Hz.')
+    return None
+
+
 Check = Callable[[Mapping[str, Any]], Optional[str]]
 
 #: Every cross-parameter check, in the order they run.  The grid and Ochi checks come before
@@ -102,4 +125,6 @@ CHECKS: tuple[Check, ...] = (
     check_box_size,
     check_ochi_parameters,
     check_patch_size,
+    check_gps_datum,
+    check_sensor_rates,
 )

@@ -5,11 +5,14 @@ library's, never hand-written CDR) and records offered QoS profiles in ``metadat
 in the MCAP channel metadata, as rosbag2 does.  :class:`BagWriter` is a ``ship-sim run``
 output writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) producing ``DIR/bag``
 with the topics, types and offered QoS the node publishes -- the recorded entries of the one
-topic table, :data:`ship_sim.ros.topics.PUBLISHED` (``/clock``, pose, twist, odom, wrench,
-wave_height, wave_height/info, hull, ``/tf``; ``docs/ros.md`` describes each) -- built from
-the same :mod:`ship_sim.ros.telemetry` numbers, every stamp and log time = simulation time.
-Topics that would carry nothing are left out (``wave_height_rate`` or ``hull_rate`` 0,
-``publish_clock`` false: the table's ``requires``).
+topic table, :data:`ship_sim.ros.topics.PUBLISHED` (``/clock``, pose, twist, twist_stamped,
+odom, wrench, wave_height, wave_height/info, hull, ``/tf``; ``docs/ros.md`` describes
+each) -- built from the same :mod:`ship_sim.ros.telemetry` numbers, every stamp and log
+time = simulation time.  Topics that would carry nothing are left out (``wave_height_rate``
+or ``hull_rate`` 0, ``publish_clock`` false: the table's ``requires``).  The simulated sensors'
+``imu``, ``gps/fix`` and ``gps/vel`` (:data:`ship_sim.ros.topics.SENSOR_TOPICS`) are recorded
+when ``imu.enabled`` / ``gps.enabled``, with the node's readings
+(:mod:`ship_sim.sensors.suite`).
 
 The hull marker carries the render mesh in the body frame and the ship's pose (as the node's).
 Schedules follow the node: the first frame publishes everything, later frames publish a
@@ -33,7 +36,8 @@ from rosbags.typesys import get_typestore, Stores
 
 from ship_sim.errors import ShipSimError
 from ship_sim.ros import telemetry
-from ship_sim.ros.topics import NODE_NAME, PUBLISHED, Qos as TopicQos, Topic
+from ship_sim.ros.topics import NODE_NAME, PUBLISHED, Qos as TopicQos, SENSOR_TOPICS, Topic
+from ship_sim.sensors.suite import SensorSuite
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 BAG_VERSION = 9  # rosbag2 metadata version written by Jazzy
@@ -58,7 +62,7 @@ def offered_qos(qos: TopicQos) -> Qos:
 
 def recorded_topics(config: Any) -> list[Topic]:
     """The node's topics a run with ``config`` records (those that carry anything)."""
-    return [topic for topic in PUBLISHED
+    return [topic for topic in PUBLISHED + SENSOR_TOPICS
             if topic.recorded and (topic.requires is None or config[topic.requires])]
 
 
@@ -156,6 +160,12 @@ def twist_message(state: Any) -> Any:
     return _T['geometry_msgs/msg/Twist'](linear=_vector(linear), angular=_vector(angular))
 
 
+def twist_stamped_message(state: Any, time_ns: int, child_frame_id: str) -> Any:
+    """The body-frame twist of :func:`twist_message`, stamped, in ``child_frame_id``."""
+    return _T['geometry_msgs/msg/TwistStamped'](
+        header=_header(time_ns, child_frame_id), twist=twist_message(state))
+
+
 def odometry_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
     covariance = np.asarray(telemetry.ODOM_POSE_COVARIANCE, dtype=np.float64)
     return _T['nav_msgs/msg/Odometry'](
@@ -221,6 +231,46 @@ def hull_message(points: Sequence[Any], state: Any, time_ns: int, frame_id: str,
         mesh_file=_T['visualization_msgs/msg/MeshFile'](
             filename='', data=np.zeros(0, dtype=np.uint8)),
         mesh_use_embedded_materials=False)
+
+
+def _covariance(values: Sequence[float]) -> np.ndarray:
+    return np.asarray(values, dtype=np.float64)
+
+
+def imu_message(sample: Any, time_ns: int, frame_id: str) -> Any:
+    """sensor_msgs/Imu of an :class:`ship_sim.sensors.imu.ImuSample` (as the node's)."""
+    x, y, z, w = (float(v) for v in sample.orientation)
+    return _T['sensor_msgs/msg/Imu'](
+        header=_header(time_ns, frame_id),
+        orientation=_T['geometry_msgs/msg/Quaternion'](x=x, y=y, z=z, w=w),
+        orientation_covariance=_covariance(sample.orientation_covariance),
+        angular_velocity=_vector(sample.angular_velocity),
+        angular_velocity_covariance=_covariance(sample.angular_velocity_covariance),
+        linear_acceleration=_vector(sample.linear_acceleration),
+        linear_acceleration_covariance=_covariance(sample.linear_acceleration_covariance))
+
+
+def navsat_fix_message(sample: Any, time_ns: int, frame_id: str) -> Any:
+    """sensor_msgs/NavSatFix of a :class:`ship_sim.sensors.gnss.GnssSample` (REP 145: ENU
+    diagonal covariance, COVARIANCE_TYPE_DIAGONAL_KNOWN)."""
+    fix, status = _T['sensor_msgs/msg/NavSatFix'], _T['sensor_msgs/msg/NavSatStatus']
+    return fix(
+        header=_header(time_ns, frame_id),
+        status=status(status=status.STATUS_FIX, service=status.SERVICE_GPS),
+        latitude=float(sample.latitude), longitude=float(sample.longitude),
+        altitude=float(sample.altitude),
+        position_covariance=_covariance(sample.position_covariance),
+        position_covariance_type=fix.COVARIANCE_TYPE_DIAGONAL_KNOWN)
+
+
+def gps_velocity_message(sample: Any, time_ns: int, frame_id: str) -> Any:
+    """geometry_msgs/TwistWithCovarianceStamped: the antenna's ENU velocity in ``frame_id``."""
+    return _T['geometry_msgs/msg/TwistWithCovarianceStamped'](
+        header=_header(time_ns, frame_id),
+        twist=_T['geometry_msgs/msg/TwistWithCovariance'](
+            twist=_T['geometry_msgs/msg/Twist'](linear=_vector(sample.velocity),
+                                                angular=_vector((0.0, 0.0, 0.0))),
+            covariance=_covariance(sample.velocity_covariance)))
 
 
 def hull_points(hull: Any) -> list[Any]:
@@ -295,6 +345,8 @@ class BagWriter:
             self.bag.add_topic(self.topic(topic.name), topic.type, [offered_qos(topic.qos)])
         self._info_written = False
         self._hull_points: Optional[list] = None
+        self.sensors = (SensorSuite(config, sim.hull.center_of_mass)
+                        if config['imu.enabled'] or config['gps.enabled'] else None)
 
     def write(self, state: Any) -> None:
         bag = self.bag
@@ -304,6 +356,8 @@ class BagWriter:
         if self.state_gate.due(state.time):
             bag.write(self.topic('pose'), pose_message(state, time_ns, self.frame_id), time_ns)
             bag.write(self.topic('twist'), twist_message(state), time_ns)
+            bag.write(self.topic('twist_stamped'), twist_stamped_message(
+                state, time_ns, self.child_frame_id), time_ns)
             bag.write(self.topic('odom'), odometry_message(
                 state, time_ns, self.frame_id, self.child_frame_id), time_ns)
             bag.write(self.topic('wrench'), wrench_message(state, time_ns, self.frame_id),
@@ -324,6 +378,21 @@ class BagWriter:
                 self._hull_points = hull_points(self.sim.hull)
             bag.write(self.topic('hull'), hull_message(self._hull_points, state, time_ns,
                                                        self.frame_id), time_ns)
+        if self.sensors is not None:
+            self._write_sensors(state, time_ns)
+
+    def _write_sensors(self, state: Any, time_ns: int) -> None:
+        """The node's imu, gps/fix and gps/vel of this frame (ship_sim.sensors.suite)."""
+        config, bag = self.sim.config, self.bag
+        readings = self.sensors.update(state, config)
+        if readings.imu is not None:
+            bag.write(self.topic('imu'), imu_message(readings.imu, time_ns,
+                                                     config['imu.frame_id']), time_ns)
+        if readings.gnss is not None:
+            bag.write(self.topic('gps/fix'), navsat_fix_message(
+                readings.gnss, time_ns, config['gps.frame_id']), time_ns)
+            bag.write(self.topic('gps/vel'), gps_velocity_message(
+                readings.gnss, time_ns, self.frame_id), time_ns)
 
     def close(self) -> None:
         if self.bag is not None:

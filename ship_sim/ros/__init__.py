@@ -9,6 +9,7 @@ One job per module.  Without rclpy (importable where ROS is not installed):
 - :mod:`ship_sim.ros.stepping` -- frame stepping that never publishes a bad state;
 - :mod:`ship_sim.ros.status` -- counters and the periodic status report;
 - :mod:`ship_sim.ros.arguments` -- the parameter names of ROS command lines;
+- :mod:`ship_sim.ros.stopping` -- SIGINT/SIGTERM as an orderly stop, at any moment;
 - :mod:`ship_sim.ros.launch_support` -- helpers of the launch files in ``launch/``.
 
 With rclpy (each says so in its docstring): :mod:`ship_sim.ros.interfaces` (type names and

@@ -17,27 +17,39 @@ executor.
 """
 from __future__ import annotations
 
+import os
 import sys
-from typing import Any, Callable, Optional, Sequence
+
+from ship_sim.ros.stopping import POLL_PERIOD, STOP_SIGNALS
+
+# Started as the program (``python -m``, the ``ship_sim_node`` console script, ``ros2 run``):
+# a stop during the imports below (seconds) is honoured as well.
+if __name__ == '__main__' or os.path.basename(getattr(sys, 'argv', [''])[0]) == 'ship_sim_node':
+    STOP_SIGNALS.install()
+
+import time  # noqa: E402, I100
+from typing import Any, Callable, Optional, Sequence  # noqa: E402
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.signals import SignalHandlerOptions
 from std_srvs.srv import SetBool, Trigger
 
 from ship_sim.config import Config
 from ship_sim.dynamics.simulation import Simulation
-from ship_sim.errors import ShipSimError
+from ship_sim.errors import InstabilityError, ShipSimError
 from ship_sim.ros import arguments, telemetry
 from ship_sim.ros.interfaces import message_class, qos_profile
 from ship_sim.ros.pacing import Pacer
 from ship_sim.ros.parameters import ParameterBridge, WARN_PERIOD
 from ship_sim.ros.publishing import Publishing
-from ship_sim.ros.status import format_vector, RateMeter, Statistics, status_report
+from ship_sim.ros.status import (format_vector, RateMeter, Statistics, status_report,
+                                 StatusReport)
 from ship_sim.ros.stepping import Stepper
 from ship_sim.ros.targets import TargetArbiter
 from ship_sim.ros.topics import NODE_NAME, SUBSCRIBED_BY_NAME
@@ -64,20 +76,29 @@ class ShipSimNode(Node):
         reads without ``args``); it only serves to name unknown parameters.  Raises
         :class:`~ship_sim.errors.ShipSimError` (one sentence) for a bad configuration.
         """
+        started = time.perf_counter()
         super().__init__(node_name, **node_kwargs)
-        self.statistics = Statistics()
-        self.parameter_bridge = ParameterBridge(self, self.statistics)
         try:
-            self.parameter_bridge.declare(self._override_names(global_arguments, node_kwargs))
-            self.simulation = (simulation_factory or Simulation)(self.config)
-        except BaseException:
+            self._build(simulation_factory, global_arguments, node_kwargs, started)
+        except BaseException:  # a bad configuration, or a stop signal during start-up
             self.destroy_node()
             raise
+
+    def _build(self, simulation_factory: Optional[Callable[[Config], Any]],
+               global_arguments: Optional[Sequence[str]], node_kwargs: dict,
+               started: float) -> None:
+        """Everything but the rclpy node itself; the timer starts last, after the warm-up."""
+        self._allow_undeclared = bool(node_kwargs.get('allow_undeclared_parameters'))
+        self.statistics = Statistics()
+        self.parameter_bridge = ParameterBridge(self, self.statistics)
+        self.parameter_bridge.declare(self._override_names(global_arguments, node_kwargs))
+        self.simulation = (simulation_factory or Simulation)(self.config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = False
         self.instability: Optional[str] = None
         self.targets = TargetArbiter()
         self._status = RateMeter(self._now(), self.simulation.state.time)
+        self._diagnostics = RateMeter(self._now(), self.simulation.state.time)
         self.parameter_bridge.connect(self._apply_parameters)
 
         self.publishing = Publishing(self, self.simulation, self.config)
@@ -96,6 +117,7 @@ class ShipSimNode(Node):
         frame_rate = self.config['solver.frame_rate']
         period = 1.0 / frame_rate
         self._pacer = Pacer(frame_rate, self.config['real_time_factor'])
+        warm_up = self._warm_up()
         self.stepper = Stepper(self.simulation, self.statistics, self._publish_stepped,
                                self._now, period)
         self.publishing.wave_info()
@@ -108,6 +130,26 @@ class ShipSimNode(Node):
             f"at {frame_rate:g} fps x {self.config['solver.substeps']} substeps, real-time "
             f"factor {self.config['real_time_factor']:g}; start "
             f'{format_vector(state.position)} m.')
+        self.get_logger().info(
+            f'started in {time.perf_counter() - started:.1f} s (of which {warm_up:.1f} s for '
+            'the first frame: the kernel compiled or loaded from its cache).')
+
+    def _warm_up(self) -> float:
+        """Step one frame and undo it, so the kernel's compile (or cache load) is paid now.
+
+        Seconds it took.  The simulation is restored to its snapshot (bit for bit the state
+        it had); neither the statistics nor the pacing see this frame.
+        """
+        simulation = self.simulation
+        started = time.perf_counter()
+        snapshot = simulation.snapshot()
+        try:
+            simulation.step(1)
+        except InstabilityError:
+            pass  # the timer's first frame meets it again and handles it
+        finally:
+            simulation.restore(snapshot)
+        return time.perf_counter() - started
 
     @property
     def config(self) -> Config:
@@ -127,7 +169,7 @@ class ShipSimNode(Node):
 
     def set_parameters(self, parameter_list: list[Parameter]) -> list[SetParametersResult]:
         """rclpy's ``set_parameters``; each refusal is counted and warned about (throttled)."""
-        with self.parameter_bridge.counting_unknown():
+        with self.parameter_bridge.counting_unknown(parameter_list, self._allow_undeclared):
             results = super().set_parameters(parameter_list)
         for result in results:
             self.parameter_bridge.count(result)
@@ -136,7 +178,7 @@ class ShipSimNode(Node):
     def set_parameters_atomically(self, parameter_list: list[Parameter]
                                   ) -> SetParametersResult:
         """rclpy's ``set_parameters_atomically`` (the parameter services call it); counted."""
-        with self.parameter_bridge.counting_unknown():
+        with self.parameter_bridge.counting_unknown(parameter_list, self._allow_undeclared):
             result = super().set_parameters_atomically(parameter_list)
         return self.parameter_bridge.count(result)
 
@@ -215,7 +257,10 @@ class ShipSimNode(Node):
                     'time allowed; simulated time falls behind (achieved real-time factor '
                     f'{tick.lag:.2f}).', throttle_duration_sec=WARN_PERIOD)
         if self._status.due(wall, self.config['status_period']):
-            self._report_status(wall)
+            self.get_logger().info(self._status_report(self._status, wall).line)
+        if self._diagnostics.due(wall, self.config['diagnostics_period']):
+            report = self._status_report(self._diagnostics, wall)
+            self.publishing.diagnostics(report, self.simulation.state.time)
 
     def _publish_stepped(self, state: Any, previous_time: float) -> None:
         self.publishing.frame(state, self.config, previous_time=previous_time)
@@ -244,13 +289,12 @@ class ShipSimNode(Node):
             self.instability = problem
 
     # ---------------------------------------------------------------- status
-    def _report_status(self, wall: float) -> None:
+    def _status_report(self, meter: RateMeter, wall: float) -> StatusReport:
+        """The report now; ``meter`` measures the real-time factor since its last report."""
         state = self.simulation.state
-        report = status_report(state, self.draft(), self._status.measure(wall, state.time),
-                               self._pacer.real_time_factor, self.paused, self.instability,
-                               self.statistics)
-        self.get_logger().info(report.line)
-        self.publishing.diagnostics(report, state.time)
+        return status_report(state, self.draft(), meter.measure(wall, state.time),
+                             self._pacer.real_time_factor, self.paused, self.instability,
+                             self.statistics)
 
     def draft(self) -> float:
         """Keel depth of the simulation mesh below the mean sea level (m)."""
@@ -268,7 +312,7 @@ class ShipSimNode(Node):
         self.instability = None
         self.targets.clear()
         self.stepper.last_good = self.simulation.state
-        self._status.sim_time = self.simulation.state.time
+        self._status.sim_time = self._diagnostics.sim_time = self.simulation.state.time
         self._restart_pacing()
         self.publishing.frame(self.simulation.state, self.config, force=True)
 
@@ -336,18 +380,29 @@ def _report_value(report: Any, key: str) -> Optional[Any]:
 
 
 def main(args: Optional[list[str]] = None) -> int:
-    """Console script ``ship_sim_node``: spin one node until Ctrl-C or external shutdown."""
+    """Console script ``ship_sim_node``: spin one node until SIGINT, SIGTERM or external shutdown.
+
+    rclpy's own signal handlers are off: :data:`~ship_sim.ros.stopping.STOP_SIGNALS` turns a
+    stop at any moment (start-up, running, paused, a service call) into an orderly end --
+    the spin loop returns, the node is destroyed, the context shut down -- and exit status 0.
+    """
+    STOP_SIGNALS.install()
     try:
-        rclpy.init(args=args)
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except RuntimeError as error:  # rcl's RCLError: a malformed params file or --ros-args rule
         reason = str(error).replace('failed to initialize rcl: ', '').split(', at /')[0]
         print(f"ship_sim_node: error: the ROS arguments were refused ({reason.rstrip('.')}).",
               file=sys.stderr)
         return 2
     node = None
+    executor = None
     try:
-        node = ShipSimNode(global_arguments=args)
-        rclpy.spin(node)
+        with STOP_SIGNALS.interruptible():  # building the ocean, hull and kernel takes seconds
+            node = ShipSimNode(global_arguments=args)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok() and not STOP_SIGNALS.requested:
+            executor.spin_once(timeout_sec=POLL_PERIOD)
     except ShipSimError as error:
         print(f'ship_sim_node: error: {error}', file=sys.stderr)
         return 2
@@ -356,13 +411,10 @@ def main(args: Optional[list[str]] = None) -> int:
               'and try again.', file=sys.stderr)
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:  # rcl's RCLError
-        if rclpy.ok():
-            raise
-        # Ctrl-C or SIGTERM shut the context down while a callback (or the start-up) was
-        # still publishing: rcl refuses that work, which is the stop that was asked for.
+        pass  # a stop signal during start-up, or the context was shut down from outside
     finally:
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

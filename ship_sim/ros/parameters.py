@@ -166,9 +166,18 @@ class ParameterBridge:
         self._node.add_post_set_parameters_callback(self._post_set)
 
     @contextmanager
-    def counting_unknown(self) -> Iterator[None]:
-        """Count a set of an undeclared name (rclpy raises; the exception goes on)."""
+    def counting_unknown(self, parameters: Sequence[Parameter],
+                         allow_undeclared: bool = False) -> Iterator[None]:
+        """Count a set of an undeclared name (rclpy raises; the exception goes on).
+
+        The exception names the undeclared parameters: rclpy's own check consumes its
+        generator of names before listing them and says ``undeclared parameter(s): []``.
+        """
         try:
+            undeclared = [parameter.name for parameter in parameters
+                          if not self._node.has_parameter(parameter.name)]
+            if undeclared and not allow_undeclared:
+                raise ParameterNotDeclaredException(undeclared)
             yield
         except ParameterNotDeclaredException as error:
             self.count(SetParametersResult(successful=False, reason=str(error)))

@@ -12,7 +12,8 @@ from typing import Any, Mapping, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PoseStamped, TransformStamped, Twist, WrenchStamped
+from geometry_msgs.msg import (Point, PoseStamped, TransformStamped, Twist, TwistStamped,
+                               WrenchStamped)
 from nav_msgs.msg import MapMetaData, Odometry
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -23,7 +24,8 @@ from ship_sim.ros import telemetry
 from ship_sim.ros.interfaces import message_class, qos_profile
 from ship_sim.ros.pacing import due_topics
 from ship_sim.ros.status import ERROR, OK, StatusReport, WARN
-from ship_sim.ros.topics import PUBLISHED
+from ship_sim.ros.topics import PUBLISHED, SENSOR_TOPICS
+from ship_sim.sensors.suite import SensorSuite
 
 # Topics whose message package may be missing (a real ROS install has tf2_msgs; the
 # ros-jazzy-* wheels do not): without it the node skips the topic and says why.
@@ -60,6 +62,12 @@ class Publishing:
                 continue
             self._out[topic.name] = node.create_publisher(message, topic.name,
                                                           qos_profile(topic.qos))
+        self._sensors = (SensorSuite(config, simulation.hull.center_of_mass)
+                         if config['imu.enabled'] or config['gps.enabled'] else None)
+        for topic in SENSOR_TOPICS:     # only the enabled sensors' topics exist
+            if config[topic.requires]:
+                self._out[topic.name] = node.create_publisher(
+                    message_class(topic.type), topic.name, qos_profile(topic.qos))
 
     def frame(self, state: Any, config: Mapping[str, Any],
               previous_time: Optional[float] = None, force: bool = False) -> None:
@@ -77,9 +85,11 @@ class Publishing:
             self.wave_height(now, header_stamp, config)
         if due.hull:
             self.hull(header_stamp, config)
+        if self._sensors is not None:
+            self.sensors(state, header_stamp, config)
 
     def state(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
-        """pose, twist (body frame), odom, wrench and /tf of ``state``."""
+        """pose, twist and twist_stamped (body frame), odom, wrench and /tf of ``state``."""
         frame_id, child = config['frame_id'], config['child_frame_id']
         pose = PoseStamped()
         pose.header.stamp = header_stamp
@@ -93,6 +103,11 @@ class Publishing:
         _fill_vector(twist.linear, body_v)
         _fill_vector(twist.angular, body_w)
         self._out['twist'].publish(twist)
+
+        twist_stamped = TwistStamped(twist=twist)   # the same body-frame twist, stamped
+        twist_stamped.header.stamp = header_stamp
+        twist_stamped.header.frame_id = child
+        self._out['twist_stamped'].publish(twist_stamped)
 
         odom = Odometry()
         odom.header = pose.header
@@ -163,6 +178,41 @@ class Publishing:
         marker.header.frame_id = config['frame_id']
         _fill_pose(marker.pose, state.position, state.orientation)
         self._out['hull'].publish(marker)
+
+    def sensors(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
+        """``imu``, ``gps/fix`` and ``gps/vel`` when due (:mod:`ship_sim.sensors.suite`), stamped
+        with the time of the frame they describe (``header_stamp``, the frame's pose stamp)."""
+        readings = self._sensors.update(state, config)
+        if readings.imu is not None:
+            imu, sample = self._out['imu'], readings.imu
+            msg = imu.msg_type()
+            msg.header.stamp = header_stamp
+            msg.header.frame_id = config['imu.frame_id']
+            _fill_quaternion(msg.orientation, sample.orientation)
+            _fill_vector(msg.angular_velocity, sample.angular_velocity)
+            _fill_vector(msg.linear_acceleration, sample.linear_acceleration)
+            msg.orientation_covariance = sample.orientation_covariance
+            msg.angular_velocity_covariance = sample.angular_velocity_covariance
+            msg.linear_acceleration_covariance = sample.linear_acceleration_covariance
+            imu.publish(msg)
+        if readings.gnss is not None:
+            fix_out, sample = self._out['gps/fix'], readings.gnss
+            fix = fix_out.msg_type(latitude=sample.latitude, longitude=sample.longitude,
+                                   altitude=sample.altitude)
+            fix.header.stamp = header_stamp
+            fix.header.frame_id = config['gps.frame_id']
+            fix.status.status = type(fix.status).STATUS_FIX
+            fix.status.service = type(fix.status).SERVICE_GPS
+            fix.position_covariance = sample.position_covariance
+            fix.position_covariance_type = fix_out.msg_type.COVARIANCE_TYPE_DIAGONAL_KNOWN
+            fix_out.publish(fix)
+            vel_out = self._out['gps/vel']
+            vel = vel_out.msg_type()
+            vel.header.stamp = header_stamp
+            vel.header.frame_id = config['frame_id']     # ENU world axes
+            _fill_vector(vel.twist.twist.linear, sample.velocity)
+            vel.twist.covariance = sample.velocity_covariance
+            vel_out.publish(vel)
 
     def diagnostics(self, report: StatusReport, sim_time: float) -> None:
         """``/diagnostics``: one status ``<node>: simulation`` carrying ``report``."""

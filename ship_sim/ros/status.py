@@ -2,8 +2,9 @@
 
 :class:`Statistics` holds every counter and cost the node keeps (``/diagnostics`` carries
 them, benchmarks read them).  :func:`status_report` turns them and the current state into
-the status line the node logs every ``status_period`` and the fields of its
-``diagnostic_msgs/DiagnosticStatus`` ``<node>: simulation``.
+the status line the node logs every ``status_period`` and the fields of the
+``diagnostic_msgs/DiagnosticStatus`` ``<node>: simulation`` it publishes every
+``diagnostics_period`` (each with its own :class:`RateMeter`).
 """
 from __future__ import annotations
 

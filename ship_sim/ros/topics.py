@@ -4,7 +4,8 @@
 message type, QoS and the parameter that schedules it -- and :data:`SUBSCRIBED` the target
 topics it listens to.  The node creates its publishers and subscriptions from these tables;
 the offline bag writer (:mod:`ship_sim.io.bag`, ``ship-sim run``) records the ``recorded``
-topics under the same names, types and offered QoS; the README's topic tables describe them.
+topics under the same names, types and offered QoS; the topic tables of ``docs/ros.md``
+describe them.
 
 Names without a leading ``/`` are relative: a namespace (``/ship1``) or a remap places them.
 Types are ROS 2 interface names (``pkg/msg/Name``), the keys of the rosbags type store.
@@ -27,7 +28,7 @@ class Qos:
     transient_local: bool = False
 
     def describe(self) -> str:
-        """The README's wording, e.g. ``reliable, volatile, 10``."""
+        """The wording of ``docs/ros.md``, e.g. ``reliable, volatile, 10``."""
         return ', '.join((
             'reliable' if self.reliable else 'best effort',
             'transient local' if self.transient_local else 'volatile', str(self.depth)))
@@ -48,11 +49,11 @@ class Topic:
     """One topic of the contract.
 
     ``rate`` names the parameter that schedules it (a rate in Hz; for ``/diagnostics`` the
-    period ``status_period`` in s; ``None``: every frame, or once for ``wave_height/info``).
-    ``requires`` names a parameter that must be non-zero (true) for the topic to carry
-    anything, so a bag leaves it out otherwise.  ``recorded`` says whether ``ship-sim run``
-    writes it into its bag (``/diagnostics`` is wall-clock status, it has no offline
-    counterpart).
+    period ``diagnostics_period`` in s; ``None``: every frame, or once for
+    ``wave_height/info``).  ``requires`` names a parameter that must be non-zero (true) for
+    the topic to carry anything, so a bag leaves it out otherwise.  ``recorded`` says whether
+    ``ship-sim run`` writes it into its bag (``/diagnostics`` is wall-clock status, it has no
+    offline counterpart).
     """
 
     name: str
@@ -67,6 +68,7 @@ PUBLISHED: tuple[Topic, ...] = (
     Topic('/clock', 'rosgraph_msgs/msg/Clock', STATE, requires='publish_clock'),
     Topic('pose', 'geometry_msgs/msg/PoseStamped', STATE, rate='publish_rate'),
     Topic('twist', 'geometry_msgs/msg/Twist', STATE, rate='publish_rate'),
+    Topic('twist_stamped', 'geometry_msgs/msg/TwistStamped', STATE, rate='publish_rate'),
     Topic('odom', 'nav_msgs/msg/Odometry', STATE, rate='publish_rate'),
     Topic('wrench', 'geometry_msgs/msg/WrenchStamped', STATE, rate='publish_rate'),
     Topic('wave_height', 'sensor_msgs/msg/Image', STATE, rate='wave_height_rate',
@@ -76,8 +78,19 @@ PUBLISHED: tuple[Topic, ...] = (
     Topic('hull', 'visualization_msgs/msg/Marker', LATCHED, rate='hull_rate',
           requires='hull_rate'),
     Topic('/tf', 'tf2_msgs/msg/TFMessage', TF, rate='publish_rate'),
-    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', STATE, rate='status_period',
+    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', STATE,
+          rate='diagnostics_period',
           recorded=False),
+)
+
+# The simulated sensors (ship_sim/sensors/): published and recorded only when enabled (their
+# ``requires``), so a default node offers exactly PUBLISHED.  Sensor data: reliable, volatile.
+SENSOR_TOPICS: tuple[Topic, ...] = (
+    Topic('imu', 'sensor_msgs/msg/Imu', STATE, rate='imu.rate', requires='imu.enabled'),
+    Topic('gps/fix', 'sensor_msgs/msg/NavSatFix', STATE, rate='gps.rate',
+          requires='gps.enabled'),
+    Topic('gps/vel', 'geometry_msgs/msg/TwistWithCovarianceStamped', STATE, rate='gps.rate',
+          requires='gps.enabled'),
 )
 
 SUBSCRIBED: tuple[Topic, ...] = (
@@ -88,3 +101,4 @@ SUBSCRIBED: tuple[Topic, ...] = (
 
 PUBLISHED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in PUBLISHED}
 SUBSCRIBED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in SUBSCRIBED}
+SENSOR_TOPICS_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in SENSOR_TOPICS}

@@ -24,6 +24,7 @@ EXPECTED = {
     '/clock': 'rosgraph_msgs/msg/Clock',
     '/pose': 'geometry_msgs/msg/PoseStamped',
     '/twist': 'geometry_msgs/msg/Twist',
+    '/twist_stamped': 'geometry_msgs/msg/TwistStamped',
     '/odom': 'nav_msgs/msg/Odometry',
     '/wrench': 'geometry_msgs/msg/WrenchStamped',
     '/wave_height': 'sensor_msgs/msg/Image',

@@ -85,6 +85,8 @@ def test_three_node_processes_see_the_same_sea(ros_context, ros_domain):
                 process.kill()
                 errors.append(process.communicate()[1])
     assert not any('Traceback' in text for text in errors), errors
+    # SIGTERM is an orderly stop at any moment (ship_sim/ros/stopping.py): exit status 0
+    assert [process.returncode for process in processes] == [0] * len(processes), errors
     stamps = sorted(common())
     assert len(stamps) >= 3, {ship: sorted(g)[:5] for ship, g in grids.items()}
     for stamp in stamps:

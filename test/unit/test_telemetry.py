@@ -364,7 +364,7 @@ def test_parameter_names_of_ros_command_lines(tmp_path):
 # ------------------------------------------------------------------------------ topics
 def test_the_topic_table_is_the_readme_contract():
     names = [topic.name for topic in PUBLISHED]
-    assert len(set(names)) == len(names) == 10
+    assert len(set(names)) == len(names) == 11
     assert {t.name for t in SUBSCRIBED} == {'target_pose', 'target_velocity',
                                             'target_velocity_stamped'}
     assert all(t.type.count('/msg/') == 1 for t in PUBLISHED + SUBSCRIBED)
