@@ -29,7 +29,7 @@ from ship_sim.dynamics import guard  # noqa: E402
 from ship_sim.dynamics import kernel  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
 from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
+from ship_sim.ros.parameters import parameter_overrides, WARN_PERIOD  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 # The settings of test/unit/test_guard.py.
@@ -44,6 +44,20 @@ G = 9.8
 def _blow_up_node(context, action):
     config = Config(dict(BLOW_UP, **NODE_FAST, on_instability=action))
     return ShipSimNode(context=context, parameter_overrides=parameter_overrides(config))
+
+
+def _wait_for_match(node, listener, topic='pose', timeout=30.0):
+    """Until DDS has matched the node's publisher and the listener (no callback runs here).
+
+    The node steps only when the executor spins, so waiting here keeps it at frame 0: the
+    listener then sees every frame, also when the hull blows up within the first ones.
+    """
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if node.count_subscribers(topic) >= 1 and listener.count_publishers(topic) >= 1:
+            return
+        time.sleep(0.01)
+    pytest.fail(f'{topic}: publisher and subscriber did not match within {timeout:g} s')
 
 
 def _spin(executor, predicate, timeout=60.0):
@@ -66,6 +80,8 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
     executor.add_node(node)
     executor.add_node(listener)
     try:
+        _wait_for_match(node, listener)
+        began = time.monotonic()
         if action == 'reset':   # stamps go back to 0 after each blow-up, again and again
             assert _spin(executor, lambda: node.statistics.instabilities >= 3)
             assert any(b[0] < a[0] for a, b in zip(poses, poses[1:]))
@@ -86,6 +102,8 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
         assert np.all(np.isfinite(values))
         bounds = guard.limits(guard.hull_size(node.simulation.hull.vertices), G)
         assert np.all(values[:, 3] < bounds.height)
+        elapsed = time.monotonic() - began
+        instabilities = node.statistics.instabilities
     finally:
         for item in (listener, node):
             executor.remove_node(item)
@@ -93,7 +111,13 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
         executor.shutdown()
     logged = [line for line in capfd.readouterr().err.splitlines()
               if f"on_instability = '{action}'" in line]
-    assert len(logged) == 1, logged        # once, even when 'reset' meets it again and again
+    if action == 'reset':
+        # 'reset' meets the blow-up again and again: the cause is logged once per WARN_PERIOD
+        # (a loaded machine may need more than one period for the test), never once per event.
+        assert 1 <= len(logged) <= 1 + int(elapsed / WARN_PERIOD), (elapsed, logged)
+        assert len(logged) < instabilities, (instabilities, logged)
+    else:
+        assert len(logged) == 1, logged    # one blow-up, one line
 
 
 def test_a_live_parameter_change_that_blows_up_is_caught(ros_context):
