@@ -6,7 +6,8 @@
 with the PID animation, the nose-heavy painting in a storm with both dampings, the torus on a
 rough sea with clipped forces and composition6, the box with leapfrog, choppy JONSWAP waves,
 the heading controller and a start at equilibrium, and the torus on a finite-depth TMA sea
-with a mass-normalised velocity PID.  Each is re-run here in-process and must reproduce every
+with a mass-normalised velocity PID.  ``config/thesis_model.yaml`` is layered first: it pins
+every setting whose default moved on since to the value of that time.  Each is re-run here in-process and must reproduce every
 float64 of every frame exactly (the files store ``repr`` of each float, which round-trips).
 """
 import json
@@ -27,7 +28,8 @@ CASES = json.loads((DATA / 'cases.json').read_text())
 @pytest.mark.parametrize('name', sorted(CASES))
 def test_trajectory_is_bit_identical_to_the_pre_restructure_code(name):
     case = CASES[name]
-    config = Config.load([str(ROOT / f) for f in case['params_files']],
+    files = ['config/thesis_model.yaml'] + case['params_files']   # the thesis' model, pinned
+    config = Config.load([str(ROOT / f) for f in files],
                          [f'{k}={json.dumps(v)}' for k, v in case['set'].items()])
     lines = (DATA / f'{name}.csv').read_text().splitlines()
     assert lines[0] == CSV_HEADER

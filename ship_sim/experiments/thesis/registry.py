@@ -24,6 +24,7 @@ SEAS = {'flat': 'sea_flat.yaml', 'mild': 'sea_mild.yaml', 'storm': 'sea_storm.ya
 DAMPINGS = {'none': 'damping_none.yaml', 'pid': 'damping_pid.yaml',
             'angular': 'damping_angular.yaml', 'both': 'damping_both.yaml'}
 
+THESIS_MODEL = 'thesis_model.yaml'  # the thesis' model pinned, layered under every experiment
 RENDER_MESH = 'cargo_render_mesh.ply'  # builtin:cargo's render mesh, written into the output
 
 
@@ -127,12 +128,14 @@ def config_dir() -> str:
 
 def experiment_config(exp: Experiment, substeps: int, extra: Sequence[str] = (),
                       out_root: str = '.') -> Config:
-    """The experiment's Config: its params files in order, overrides, then ``extra``."""
+    """The experiment's Config: thesis_model.yaml, its params files in order, overrides, then
+    ``extra``."""
     directory = config_dir()
     overrides = dict(exp.overrides)
     overrides['solver.substeps'] = substeps
     if exp.render_as_proxy:
         overrides['ship.mesh'] = os.path.abspath(os.path.join(out_root, RENDER_MESH))
         overrides['ship.render_mesh'] = ''
-    return Config.load([os.path.join(directory, f) for f in exp.files], list(extra),
+    files = (THESIS_MODEL,) + exp.files
+    return Config.load([os.path.join(directory, f) for f in files], list(extra),
                        overrides=overrides)
