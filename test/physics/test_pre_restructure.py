@@ -7,8 +7,9 @@ with the PID animation, the nose-heavy painting in a storm with both dampings, t
 rough sea with clipped forces and composition6, the box with leapfrog, choppy JONSWAP waves,
 the heading controller and a start at equilibrium, and the torus on a finite-depth TMA sea
 with a mass-normalised velocity PID.  ``config/thesis_model.yaml`` is layered first: it pins
-every setting whose default moved on since to the value of that time.  Each is re-run here in-process and must reproduce every
-float64 of every frame exactly (the files store ``repr`` of each float, which round-trips).
+every setting whose default moved on since to the value of that time.  Each is re-run here
+in-process and must reproduce every float64 of every frame exactly (the files store ``repr`` of
+each float, which round-trips).
 """
 import json
 import pathlib
