@@ -25,10 +25,13 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
+    # the builtin hulls' seakeeping databases (ship-sim seakeeping --prepare)
+    package_data={'ship_sim.seakeeping': ['data/*.nc']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        (os.path.join('share', package_name, 'config'), glob('config/*.yaml')),
+        (os.path.join('share', package_name, 'config'),
+         glob('config/*.yaml') + glob('config/*.rviz')),
         (os.path.join('share', package_name, 'launch'), glob('launch/*.launch.py')),
     ],
     python_requires='>=3.10',
@@ -48,6 +51,9 @@ setup(
     extras_require={
         'ros': ros_wheels,
         'export': ['usd-core>=24.0', 'imageio>=2.30', 'imageio-ffmpeg>=0.4', 'pygltflib>=1.16'],
+        'viewer': ['rerun-sdk>=0.46'],   # ship-sim run --rerun, rerun_path: .rrd recordings
+        # ship-sim seakeeping: Capytaine's BEM solver, its NetCDF datasets (h5netcdf + h5py)
+        'seakeeping': ['capytaine>=3.0', 'h5netcdf>=1.3', 'h5py>=3.8'],
         'test': [
             'pytest>=7.0',
             'pytest-timeout>=2.1',
@@ -69,6 +75,7 @@ setup(
         'console_scripts': [
             'ship-sim = ship_sim.cli.main:main',
             'ship_sim_node = ship_sim.ros.node:main',
+            'ship_sim_lifecycle_node = ship_sim.ros.lifecycle:main',
         ],
     },
 )

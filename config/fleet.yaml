@@ -4,6 +4,9 @@
 #   ship_sim_node --ros-args -r __ns:=/ship1 --params-file config/fleet.yaml
 # or compose them in one process (docs/ros.md, "Composing ships in one process").  Only ship1
 # publishes /clock: several publishers of one clock would interleave slightly different times.
+# Every ship names its own REP 105 frames (shipK/odom -> shipK/base_link -> ...), so no two
+# ships share a frame on /tf; their odom frames coincide (one sea, one ENU origin), so a viewer
+# of the whole fleet adds identity transforms world -> shipK/odom (docs/ros.md, "Frames and TF").
 /**:
   ros__parameters:
     ship:
@@ -20,15 +23,36 @@
       substeps: 100
 /ship1/ship_sim:
   ros__parameters:
+    frame_id: ship1/odom
+    child_frame_id: ship1/base_link
+    center_of_mass_frame_id: ship1/center_of_mass
+    imu:
+      frame_id: ship1/imu_link
+    gps:
+      frame_id: ship1/gps_link
     ship:
       initial_position: [-10.0, 0.0, 0.0]   # m
 /ship2/ship_sim:
   ros__parameters:
+    frame_id: ship2/odom
+    child_frame_id: ship2/base_link
+    center_of_mass_frame_id: ship2/center_of_mass
+    imu:
+      frame_id: ship2/imu_link
+    gps:
+      frame_id: ship2/gps_link
     publish_clock: false
     ship:
       initial_position: [0.0, 0.0, 0.0]     # m
 /ship3/ship_sim:
   ros__parameters:
+    frame_id: ship3/odom
+    child_frame_id: ship3/base_link
+    center_of_mass_frame_id: ship3/center_of_mass
+    imu:
+      frame_id: ship3/imu_link
+    gps:
+      frame_id: ship3/gps_link
     publish_clock: false
     ship:
       initial_position: [10.0, 0.0, 0.0]    # m

@@ -4,5 +4,13 @@
 # stay bit-identical while the defaults move on.  Add a line here whenever a default changes.
 /**:
   ros__parameters:
+    frame_id: world                   # the fixed frame's name before REP 105 (names only)
     hydrostatics:
       method: centroid                # thesis 2.19 at the centroid of each wet triangle
+      waterline: corners              # with method clipped: the surface sampled at every corner
+    ocean:
+      precision: float64              # exact phases and a complex128 FFT every frame
+    control:
+      mode: force                     # thesis 2.24: the PID force at the centre of mass
+    hydrodynamics:
+      model: thesis                   # thesis 2.19: pressure rho g (eta - z), no radiation

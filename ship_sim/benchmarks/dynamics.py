@@ -5,15 +5,20 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
 ``builtin:cargo`` started at their calm-water equilibrium, measured side by side in one run:
 
 - CPU time per frame of :meth:`Simulation.step` (one core: process CPU time; the kernel and
-  scipy's FFT are single-threaded here), split into the ocean's ``height_and_rate`` (one per
-  frame) and the rest (the compiled kernel + Python glue); the run is timed in chunks and the
-  least disturbed chunk is reported (other processes share the machine);
+  scipy's FFT are single-threaded here), split into the ocean's grids (one per frame, at the
+  default ``ocean.precision``) and the rest (the compiled kernel + Python glue); the run is
+  timed in chunks and the least disturbed chunk is reported (other processes share the
+  machine);
 - the real-time factor (simulated seconds per CPU second) of the whole step and of the kernel
   alone, and triangle evaluations per second (triangles x force evaluations of a frame; the
   rows the kernel proves dry are counted too, since resolving them is part of the work);
 - the same solver step written straightforwardly in numpy (vectorised over triangles, a Python
   loop over the composition's stages, ``thesis`` rotation), timed over a few solver steps,
-  and the kernel in the same rotation mode; their states are compared after those steps.
+  and the kernel in the same rotation mode; their states are compared after those steps;
+- side by side, best of two chunks each: the kernel with the centroid rule, with waterline
+  clipping (``hydrostatics.waterline`` level, the default, and corners) and the ocean at
+  ``ocean.precision`` float32 and float64, with their ratios (each simulation with an ocean
+  of its own: a shared one would be computed once for all of them).
 
 Targets: torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
 """
@@ -30,17 +35,22 @@ from ship_sim.config import Config
 from ship_sim.dynamics import integrators
 from ship_sim.dynamics.simulation import Simulation
 from ship_sim.hull.loading import load_hull
+from ship_sim.ocean.surface import OceanSurface
 
 THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
           'hydrostatics.method': 'centroid', 'ship.start_at_equilibrium': True,
           'pid.enabled': False, 'pid.heading.enabled': False, 'damping.angular': 0.0,
-          'damping.linear': 0.0}
+          'damping.linear': 0.0, 'hydrodynamics.model': 'thesis', 'control.mode': 'force'}
+#: Largest cost of radiation + excitation (hydrodynamics.model linear) per cargo frame.
+SEAKEEPING_TARGET = 0.10
 HULLS = ('builtin:torus', 'builtin:cargo')
 TARGETS = {'builtin:torus': 20.0, 'builtin:cargo': 1.0}
 #: The timed run is split into this many chunks; the fastest one is reported.
 CHUNKS = 4
 SPEEDUP_TARGET = 30.0
+#: Waterline clipping (level) against the centroid rule on the cargo hull (issue 10).
+CLIPPED_TARGET = 1.3
 
 
 class NumpyStep:
@@ -117,31 +127,47 @@ def _cpu() -> float:
 
 
 def _timed_frames(sim: Simulation, frames: int) -> tuple[float, float]:
-    """CPU seconds of ``sim.step(frames)`` and the part spent in the ocean's FFT."""
+    """CPU seconds of ``sim.step(frames)`` and the part spent computing the ocean's grids."""
     spent = [0.0]
-    height_and_rate = sim.ocean.height_and_rate
+    grids = sim.ocean.frame_grids(sim.frame_rate)
+    compute = grids._compute
 
-    def timed(t):
+    def timed(frame):
         begin = _cpu()
-        result = height_and_rate(t)
+        result = compute(frame)
         spent[0] += _cpu() - begin
         return result
 
-    sim.ocean.height_and_rate = timed
+    grids._compute = timed
     try:
         begin = _cpu()
         sim.step(frames)
         total = _cpu() - begin
     finally:
-        del sim.ocean.height_and_rate            # back to the class method
+        del grids._compute                       # back to the class method
     return total, spent[0]
+
+
+def _own_ocean(cfg: Config, hull) -> Simulation:
+    """A simulation with an ocean of its own (a shared one would compute each frame once for
+    every simulation of the run, hiding the ocean's cost from all but the first)."""
+    return Simulation(cfg, hull=hull, ocean=OceanSurface(cfg))
+
+
+def _kernel_ms(cfg: Config, hull, frames: int, repeats: int = 2) -> tuple[float, float]:
+    """(kernel ms, ocean ms) per frame, the best of ``repeats`` chunks of ``frames``."""
+    sim = _own_ocean(cfg, hull)
+    sim.step(1)                                  # compile / load the numba cache
+    total, ocean = min((_timed_frames(sim, frames) for _ in range(repeats)),
+                       key=lambda timing: timing[0])
+    return 1e3 * (total - ocean) / frames, 1e3 * ocean / frames
 
 
 def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     cfg = config.replace({**THESIS, 'ship.mesh': mesh})
     started = _cpu()
     hull = load_hull(cfg)
-    sim = Simulation(cfg, hull=hull)
+    sim = _own_ocean(cfg, hull)
     setup = _cpu() - started
     sim.step(1)                                    # compile / load the numba cache
     # CHUNKS consecutive chunks of the run; the least disturbed one (the machine is shared)
@@ -154,7 +180,8 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     sim_seconds = chunk / sim.frame_rate
 
     # the kernel and the numpy step in the same ('thesis') rotation mode, same start
-    thesis = Simulation(cfg.replace({'solver.rotation': 'thesis'}), hull=hull)
+    thesis = _own_ocean(cfg.replace({'solver.rotation': 'thesis', 'ocean.precision': 'float64'}),
+                        hull)                    # exact grids: compared with numpy below
     thesis.step(1)
     start = thesis.state
     snapshot = thesis.snapshot()
@@ -183,14 +210,20 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     for _ in range(numpy_steps):
         state = same.step(state, grids, t0, t1)
     agreement = float(np.abs(kernel_state.position - state[0]).max())
-    # the same run with waterline clipping (hydrostatics.method = clipped)
-    clipped = Simulation(cfg.replace({'hydrostatics.method': 'clipped'}), hull=hull)
-    clipped.step(1)
-    clipped_frames = max(2, chunk // 2)
-    clipped_total, clipped_ocean = _timed_frames(clipped, clipped_frames)
-    clipped_ms = 1e3 * (clipped_total - clipped_ocean) / clipped_frames
+    # side by side in this run: the centroid rule, waterline clipping with the level and the
+    # corners waterline, and the ocean at both precisions
+    short_chunk = max(2, chunk // 2)
+    centroid_ms, ocean32_ms = _kernel_ms(cfg, hull, short_chunk)
+    clipped_ms, _ = _kernel_ms(cfg.replace({'hydrostatics.method': 'clipped',
+                                            'hydrostatics.waterline': 'level'}), hull,
+                               short_chunk)
+    corners_ms, _ = _kernel_ms(cfg.replace({'hydrostatics.method': 'clipped',
+                                            'hydrostatics.waterline': 'corners'}), hull,
+                               short_chunk)
+    _, ocean64_ms = _kernel_ms(cfg.replace({'ocean.precision': 'float64'}), hull, short_chunk)
     return {
-        'clipped_ms': clipped_ms,
+        'centroid_ms': centroid_ms, 'clipped_ms': clipped_ms, 'corners_ms': corners_ms,
+        'ocean32_ms': ocean32_ms, 'ocean64_ms': ocean64_ms, 'precision': cfg['ocean.precision'],
         'mesh': mesh, 'triangles': len(hull.faces), 'frames': frames, 'setup_s': setup,
         'step_ms': 1e3 * total / chunk, 'ocean_ms': 1e3 * ocean / chunk,
         'kernel_ms': 1e3 * kernel / chunk, 'rtf': sim_seconds / total,
@@ -201,6 +234,38 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     }
 
 
+def _kernel_seconds(sim: Simulation, frames: int) -> float:
+    """Least disturbed CPU seconds per frame of ``sim`` without the ocean FFT."""
+    sim.step(1)
+    return min(total - ocean for total, ocean in
+               (_timed_frames(sim, frames) for _ in range(CHUNKS))) / frames
+
+
+def _seakeeping_cost(config: Config, quick: bool) -> str:
+    """Radiation + excitation of hydrodynamics.model linear on the cargo: its frame minus the
+    same still-water frame of the thesis' model, as a fraction of the thesis' wavy frame."""
+    cfg = config.replace({**THESIS, 'ship.mesh': 'builtin:cargo'})
+    hull = load_hull(cfg)
+    linear = Simulation(cfg.replace({'hydrodynamics.model': 'linear'}), hull=hull)
+    if linear.hydrodynamics_note:
+        return f'seakeeping (linear): not measured, {linear.hydrodynamics_note}'
+    frames = 4 if quick else 20
+    linear_s = _kernel_seconds(linear, frames)
+    still_s = _kernel_seconds(Simulation(cfg.replace({'ocean.spectrum': 'flat'}), hull=hull),
+                              frames)
+    wavy = Simulation(cfg, hull=hull)
+    wavy.step(1)
+    wavy_s = min(_timed_frames(wavy, frames)[0] for _ in range(CHUNKS)) / frames
+    cost = linear_s - still_s
+    ratio = cost / wavy_s
+    return (f'seakeeping (linear, builtin:cargo, {linear.hydrodynamics.state_count} radiation '
+            f'states, {linear.hydrodynamics.excitation.amplitude.size} wave components): '
+            f'radiation + excitation {1e3 * cost:.2f} ms per frame = {100 * ratio:.1f} % of '
+            f'the thesis frame ({1e3 * wavy_s:.2f} ms; target <= '
+            f'{100 * SEAKEEPING_TARGET:.0f} %: '
+            f"{'met' if ratio <= SEAKEEPING_TARGET else 'NOT met'})")
+
+
 def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     """Print the dynamics measurements (see the module docstring)."""
     quick = bool(getattr(args, 'quick', False))
@@ -209,9 +274,9 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     rows = [_measure(config, mesh, frames[mesh], numpy_steps) for mesh in HULLS]
     first = rows[0]
     print('thesis settings: 20 fps x 100 solver steps, composition4 (5 force evaluations '
-          f"per step), Ochi H_s 0.54 m on a {first['grid']}^2 grid, centroid rule, rotation "
-          f"'{first['rotation']}'; one core (process CPU time; best of {CHUNKS} chunks), start at "
-          'equilibrium')
+          f"per step), Ochi H_s 0.54 m on a {first['grid']}^2 grid ({first['precision']} "
+          f"ocean), centroid rule, rotation '{first['rotation']}'; one core (process CPU "
+          f'time; best of {CHUNKS} chunks), start at equilibrium')
     header = (f"{'hull':<15}{'tris':>7}{'frames':>7}{'step ms':>9}{'ocean ms':>9}"
               f"{'kernel ms':>10}{'RT x':>7}{'RT x kern':>10}{'tri-evals/s':>13}"
               f"{'numpy ms':>10}{'speed-up':>9}")
@@ -222,9 +287,19 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
               f"{row['rtf']:>7.2f}{row['rtf_kernel']:>10.2f}{row['tri_per_s']:>13.3e}"
               f"{row['numpy_ms']:>10.0f}{row['speedup']:>8.0f}x")
     print('(numpy ms and speed-up: both in rotation mode thesis, kernel '
-          + ', '.join(f"{r['thesis_kernel_ms']:.2f}" for r in rows) + ' ms per frame; '
-          'kernel with hydrostatics.method clipped: '
-          + ', '.join(f"{r['clipped_ms']:.2f}" for r in rows) + ' ms per frame)')
+          + ', '.join(f"{r['thesis_kernel_ms']:.2f}" for r in rows) + ' ms per frame)')
+    print('side by side in this run (kernel ms per frame; ocean ms per frame, N = '
+          f"{first['grid']}; ratios to the reference path):")
+    print(f"{'hull':<15}{'centroid':>9}{'clipped':>9}{'ratio':>7}{'corners':>9}{'ratio':>7}"
+          f"{'ocean f64':>10}{'ocean f32':>10}{'ratio':>7}")
+    for row in rows:
+        print(f"{row['mesh']:<15}{row['centroid_ms']:>9.2f}{row['clipped_ms']:>9.2f}"
+              f"{row['clipped_ms'] / row['centroid_ms']:>7.2f}{row['corners_ms']:>9.2f}"
+              f"{row['corners_ms'] / row['centroid_ms']:>7.2f}{row['ocean64_ms']:>10.2f}"
+              f"{row['ocean32_ms']:>10.2f}{row['ocean32_ms'] / row['ocean64_ms']:>7.2f}")
+    print(f'(clipped: hydrostatics.waterline level, target <= {CLIPPED_TARGET:g} x the '
+          'centroid rule on the cargo hull; corners: the surface sampled at every corner; '
+          'ocean f32/f64: ocean.precision)')
     for row in rows:
         target = TARGETS[row['mesh']]
         print(f"{row['mesh']}: real time x{row['rtf']:.2f} whole step "
@@ -234,3 +309,4 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
               f"{'met' if row['speedup'] >= SPEEDUP_TARGET else 'NOT met'}); "
               f"kernel vs numpy after {numpy_steps} step(s): {row['agreement_m']:.1e} m; "
               f"set-up {row['setup_s']:.1f} s")
+    print(_seakeeping_cost(config, quick))

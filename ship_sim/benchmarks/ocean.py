@@ -2,14 +2,16 @@
 
 Printed (nothing asserted): construction time of the OceanSurface, time of one
 ``height_grid`` (one real inverse FFT), one ``height_and_rate`` (one complex inverse FFT) and
-one choppy ``height_and_rate`` (batched FFT of 11 fields plus the per-node inversion), time to
+one choppy ``height_and_rate`` (batched FFT of 11 fields plus the per-node inversion), the
+solver's grids of one frame (:mod:`ship_sim.ocean.frames`) at ``ocean.precision`` float64 and
+float32 side by side with their ratio (consecutive frames, as the solver asks), time to
 sample 10,000 points with ``OceanSurface.sample`` (bilinear on the cached grid of that time)
 and with ``interpolated_heights`` (cubic Hermite in time, bilinear in space; both are the
 compiled sampler of ``ship_sim/ocean/sampler.py``) for points spread over 2 km and for points
 inside a 150 m x 30 m ship footprint.  Then, at the configured sea and ``solver.frame_rate``,
 the error of the solver's sampler: time interpolation (vs bilinear on the exact grid at each
 sub-step time) and space interpolation (vs Tessendorf's sum evaluated mode by mode at the
-point).
+point); and the float32 grid's error against the exact phase after 2 h.
 """
 from __future__ import annotations
 
@@ -68,6 +70,17 @@ def run(config: Config, args: argparse.Namespace) -> None:
         print(f'N = {n}: build {build * 1e3:.1f} ms, height_grid {grid * 1e3:.2f} ms, '
               f'height_and_rate {both * 1e3:.2f} ms, choppy (lambda 1) height_and_rate '
               f'{chop * 1e3:.1f} ms')
+        per_frame = {}
+        for precision in ('float64', 'float32'):
+            frames = OceanSurface(config.replace({'ocean.grid_size': n,
+                                                  'ocean.precision': precision})
+                                  ).frame_grids(float(config['solver.frame_rate']))
+            frames.grids(1)                      # anchor, compile / load from cache
+            counter = iter(range(2, 10 ** 9))
+            per_frame[precision] = _best(lambda: frames.grids(next(counter)), repeats * 3)
+        f64, f32 = per_frame['float64'], per_frame['float32']
+        print(f'  solver grids per frame (ocean.precision): float64 {f64 * 1e3:.2f} ms, '
+              f'float32 {f32 * 1e3:.2f} ms (recurrence + complex64 FFT), ratio {f32 / f64:.2f}')
         ocean.sample(0.0, 0.0, 2.0)   # cache the grid at t = 2
         e0, r0 = ocean.height_and_rate(2.0)
         e1, r1 = ocean.height_and_rate(2.05)
@@ -105,3 +118,9 @@ def run(config: Config, args: argparse.Namespace) -> None:
     err = np.abs(approx - exact)
     print(f'  total (vs Tessendorf sum at the point, {m} points): max {err.max():.2e} m, '
           f'rms {np.sqrt(np.mean(err ** 2)):.2e} m (surface std {ocean.hs_grid / 4:.3f} m)')
+    late = 2 * 3600 * int(fps) + 63                   # 2 h, the frame farthest from its anchor
+    fast = OceanSurface(config.replace({'ocean.precision': 'float32'})).frame_grids(fps)
+    exact = OceanSurface(config.replace({'ocean.precision': 'float64'}))
+    drift = np.max(np.abs(fast.grids(late)[0] - exact.height_and_rate(late / fps)[0]))
+    print(f'float32 grid (recurrence + complex64) vs exact phase at frame {late} '
+          f'({late / fps:.0f} s): max {drift:.2e} m')

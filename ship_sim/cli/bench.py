@@ -1,6 +1,7 @@
 """``ship-sim bench``: run benchmark suites side by side.
 
-A suite is a module of :mod:`ship_sim.benchmarks` (the ROS-free ones: ocean, dynamics) or of
+A suite is a module of :mod:`ship_sim.benchmarks` (the ROS-free ones: accuracy, dynamics,
+ocean) or of
 ``ship_sim.ros.benchmarks`` (those that start nodes); the latter suites run only where rclpy
 is installed (``--help`` lists every suite on every machine; naming a ROS suite where rclpy is
 missing is one sentence saying so).  Each suite module

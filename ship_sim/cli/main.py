@@ -26,12 +26,14 @@ from ship_sim.errors import ShipSimError
 COMMANDS = {
     'ocean': 'Evaluate the FFT ocean: spectrum statistics, a height grid.',
     'hydrostatics': 'Calm-water equilibrium and hydrostatic report of the configured hull.',
+    'manoeuvring': "The vessel's resistance, wind and actuator coefficients from the mesh.",
     'run': 'Simulate frames offline and write trajectory, bag, summary and plots.',
     'bench': 'Measure ocean, solver and node speed side by side.',
     'render': 'Render a preview (MP4/GIF/PNG) of a run directory.',
     'export': 'Export a run as USD, Houdini/Nuke .chan, CSV or glTF.',
     'thesis': "Reproduce the thesis' chapter 3 experiments.",
     'record': 'Record live ROS 2 topics to an MCAP bag (for installs without rosbag2).',
+    'seakeeping': 'Hydrodynamic database (Capytaine) and frequency-domain report of the hull.',
 }
 
 

@@ -25,14 +25,18 @@ from ship_sim.dynamics.simulation import Simulation
 from ship_sim.errors import InstabilityError, ParameterError, ShipSimError
 from ship_sim.io.bag import BagWriter
 from ship_sim.io.plots import PlotWriter
+from ship_sim.io.rerun_log import RerunWriter
 from ship_sim.io.summary import SummaryWriter
 from ship_sim.io.trajectory import ParamsYamlWriter, TrajectoryCsvWriter
+from ship_sim.vessel.manoeuvres import manoeuvre_driver
 
 #: Writer classes, in order.  Append yours (offline outputs) here.
 WRITERS: list[Any] = [TrajectoryCsvWriter, ParamsYamlWriter]
 # Offline outputs: rosbag2 bag DIR/bag (--no-bag), summary.json, motion/forces/track PNGs
 # (--no-plots).
 WRITERS += [BagWriter, SummaryWriter, PlotWriter]
+# A Rerun recording for its 3-D viewer (--rerun FILE; the viewer extra).
+WRITERS += [RerunWriter]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,6 +74,7 @@ def run(args: argparse.Namespace, config: Config) -> int:
         print(f"ship-sim run: note: overwriting {', '.join(existing)} in '{out_dir}'.",
               file=sys.stderr)
     sim = Simulation(config)
+    driver = manoeuvre_driver(sim)   # manoeuvre.kind: the IMO turning circle or zig-zag
     opened = []
     try:
         for writer in writers:
@@ -80,6 +85,8 @@ def run(args: argparse.Namespace, config: Config) -> int:
         with tqdm(total=args.frames, unit='frame', disable=not _progress_enabled(args),
                   file=sys.stderr, dynamic_ncols=True) as bar:
             for _ in range(args.frames):
+                if driver is not None:
+                    driver.before_frame()
                 try:
                     state = sim.step(1)
                 except InstabilityError as error:  # sim is back at the last good frame

@@ -11,7 +11,8 @@ import math
 from typing import Any, Callable, Mapping, Optional
 
 from ship_sim.errors import ParameterError
-from ship_sim.ocean.spectra import peak_wavelength, spectrum_from_config
+from ship_sim.io.sea_view import MAX_VERTICES_PER_SIDE, vertices_per_side
+from ship_sim.ocean.spectra import peak_wavelength, regular_grid_check, spectrum_from_config
 from ship_sim.ocean.spreading import spreading_from_config
 
 #: The patch must hold this many peak wavelengths, and a peak wavelength this many cells.
@@ -70,6 +71,8 @@ def check_patch_size(values: Mapping[str, Any]) -> Optional[str]:
     """
     if values['ocean.spectrum'] == 'flat':
         return None
+    if values['ocean.spectrum'] == 'regular':  # whole wavelengths per patch, each resolved
+        return regular_grid_check(values)
     try:
         spectrum = spectrum_from_config(values)
         spreading_from_config(values, spectrum)
@@ -115,6 +118,52 @@ def check_sensor_rates(values: Mapping[str, Any]) -> Optional[str]:
     return None
 
 
+def check_frame_names(values: Mapping[str, Any]) -> Optional[str]:
+    """REP 105 frame names: valid ROS frame ids, five different ones (ship_sim/ros/frames.py,
+    which imports no rclpy)."""
+    from ship_sim.ros.frames import frame_name_problem
+    return frame_name_problem(values)
+
+
+def check_sea_view(values: Mapping[str, Any]) -> Optional[str]:
+    """Refuse a drawn sea window of more vertices per side than a viewer message can carry."""
+    cell = values['ocean.patch_size'] / values['ocean.grid_size']
+    side = vertices_per_side(values['sea_view.size'], values['sea_view.resolution'], cell)
+    if side > MAX_VERTICES_PER_SIDE:
+        return (f"parameters 'sea_view.size' and 'sea_view.resolution' expect at most "
+                f'{MAX_VERTICES_PER_SIDE} vertices per side, got {side} '
+                f"(size {values['sea_view.size']:g} m at {cell:g} m cells); draw a smaller "
+                'sea or a coarser one.')
+    return None
+
+
+def check_vessel_actuators(values: Mapping[str, Any]) -> Optional[str]:
+    """Refuse an actuator list that does not parse (fields, types, ranges; the mount points
+    are checked against the hull's bounding box when the hull is built)."""
+    from ship_sim.vessel.actuators import parse_actuators
+    if not values['vessel.actuators'].strip():
+        return None
+    try:
+        parse_actuators(values['vessel.actuators'])
+    except ParameterError as error:
+        return str(error)
+    return None
+
+
+def check_resistance_curve(values: Mapping[str, Any]) -> Optional[str]:
+    """Refuse a user resistance curve that is not increasing with speed."""
+    from ship_sim.vessel.resistance import check_curve
+    speeds = values['vessel.resistance_curve_speeds']
+    forces = values['vessel.resistance_curve_forces']
+    if not (len(speeds) or len(forces)):
+        return None
+    try:
+        check_curve(speeds, forces)
+    except ParameterError as error:
+        return str(error)
+    return None
+
+
 Check = Callable[[Mapping[str, Any]], Optional[str]]
 
 #: Every cross-parameter check, in the order they run.  The grid and Ochi checks come before
@@ -127,4 +176,8 @@ CHECKS: tuple[Check, ...] = (
     check_patch_size,
     check_gps_datum,
     check_sensor_rates,
+    check_vessel_actuators,
+    check_resistance_curve,
+    check_sea_view,
+    check_frame_names,
 )

@@ -16,12 +16,15 @@ def _p(name, kind, default, description, unit='', **kw) -> ParameterSpec:
     return ParameterSpec(name, kind, default, description, unit, **kw)
 
 
-SPECTRA = ('flat', 'phillips', 'pierson_moskowitz', 'jonswap', 'tma', 'ochi')
+SPECTRA = ('flat', 'phillips', 'pierson_moskowitz', 'jonswap', 'tma', 'ochi', 'regular')
 SPREADINGS = ('none', 'cos2s', 'mitsuyasu', 'donelan_banner', 'cos2')
 SOLVER_METHODS = ('leapfrog', 'composition4', 'sixth', 'composition6')
 HYDROSTATICS_METHODS = ('centroid', 'clipped')
+OCEAN_PRECISIONS = ('float32', 'float64')
+HYDROSTATICS_WATERLINES = ('level', 'corners')
 ROTATION_METHODS = ('momentum', 'thesis')
 INSTABILITY_ACTIONS = ('hold', 'reset', 'pause')
+CONTROL_MODES = ('auto', 'force', 'actuators')
 
 # The table.  Group by thesis section; keep descriptions one line, units SI.
 PARAMETERS: tuple[ParameterSpec, ...] = (
@@ -74,6 +77,30 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'Choppy-wave horizontal displacement scale lambda (0 = plain height field).', '',
        minimum=0.0, maximum=2.0, read_only=True),
 
+    # --- regular waves (ocean.spectrum: regular; issue 13) --------------------------------------
+    _p('ocean.wave_amplitude', DOUBLE, 0.5, "Regular wave amplitude (ocean.spectrum 'regular').",
+       'm', minimum=0.0, maximum=30.0, read_only=True),
+    _p('ocean.wave_period', DOUBLE, 8.0, 'Regular wave period (finite-depth dispersion).', 's',
+       minimum=0.5, maximum=60.0, read_only=True),
+    _p('ocean.wave_direction', DOUBLE, 0.0,
+       'Direction the regular wave travels to, counter-clockwise from +x.', 'rad',
+       minimum=-2.0 * math.pi, maximum=2.0 * math.pi, read_only=True),
+    _p('ocean.wave_phase', DOUBLE, 0.0, 'Regular wave phase: eta = a cos(k.x - w t + phase).',
+       'rad', minimum=-2.0 * math.pi, maximum=2.0 * math.pi, read_only=True),
+    _p('ocean.wave_components', DOUBLE_ARRAY, (),
+       'Further regular waves: [amplitude, period, direction, phase] per wave (m, s, rad, '
+       'rad).', '', read_only=True),
+    _p('ocean.wave_ramp_time', DOUBLE, 0.0,
+       'Ramp-in time of the regular waves, (1 - cos(pi t/T))/2; 0 = full height at once.', 's',
+       minimum=0.0, maximum=1.0e4, read_only=True),
+
+    # --- ocean speed (issue 10: recurrence phasors, complex64 transform) ------------------------
+    _p('ocean.precision', STRING, 'float32',
+       "'float32': phasors advanced by a per-frame rotation (re-anchored from the exact phase "
+       "every 64 frames) and a complex64 FFT (heights within ~1e-7 m of exact); 'float64': "
+       'exact phases and a complex128 FFT every frame (the thesis).',
+       choices=OCEAN_PRECISIONS, read_only=True),
+
     # --- hull (thesis 2.1, 2.4, 2.6) -----------------------------------------------------------
     _p('ship.mesh', STRING, 'builtin:torus',
        'Simulation mesh: a file trimesh reads, or builtin:torus, builtin:box, builtin:cargo.',
@@ -110,10 +137,31 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        read_only=True),
 
     # --- hydrostatic force (thesis 2.3) --------------------------------------------------------
-    _p('hydrostatics.method', STRING, 'centroid',
+    _p('hydrostatics.method', STRING, 'clipped',
        "'centroid': -rho g d n A at each submerged centroid (thesis 2.19); 'clipped': "
        'triangles cut at the waterline with exact per-piece moments.',
        choices=HYDROSTATICS_METHODS),
+
+    # --- linear seakeeping in the time domain (issue 13; ship_sim/seakeeping/timedomain.py) ----
+    _p('hydrodynamics.model', STRING, 'thesis',
+       "'thesis': the pressure rho g (eta - z) alone (thesis 2.19); 'linear': Cummins' "
+       'radiation, added mass and linear wave excitation on the still-water hydrostatics, '
+       "where a seakeeping database exists (else 'thesis', saying why).",
+       choices=('thesis', 'linear'), read_only=True),
+    _p('hydrodynamics.roll_damping', DOUBLE, 0.0,
+       "With 'linear': viscous roll damping added as a fraction of critical at the roll "
+       'natural frequency (potential flow gives only 0.003-0.03).', '',
+       minimum=0.0, maximum=2.0, read_only=True),
+    _p('hydrodynamics.roll_damping_quadratic', DOUBLE, 0.0,
+       "With 'linear': quadratic viscous roll damping, the moment -b2 abs(p) p (p the roll rate).",
+       'N m s^2/rad^2', minimum=0.0, maximum=1.0e15, read_only=True),
+
+    # --- clipped hydrostatics at the centroid's price (issue 10) -------------------------------
+    _p('hydrostatics.waterline', STRING, 'level',
+       "With 'clipped': 'level': one surface sample per triangle, level across it, only the "
+       "triangles it crosses clipped (exact in still water, about the centroid rule's cost); "
+       "'corners': the surface sampled at every corner, linear between them.",
+       choices=HYDROSTATICS_WATERLINES),
 
     # --- solver (thesis 2.1) -------------------------------------------------------------------
     _p('solver.method', STRING, 'composition4',
@@ -153,8 +201,11 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _p('pid.trajectory_positions', DOUBLE_ARRAY, (),
        'Keyframe target positions, x y z per keyframe (linear in between).', 'm'),
     _p('pid.target_timeout', DOUBLE, 0.0,
-       'Node: drop a topic target not refreshed within this time; 0 = never.', 's',
-       minimum=0.0),
+       'Node: a topic target not refreshed within this much sim time times out '
+       '(pid.on_timeout); 0 = never.', 's', minimum=0.0),
+    _p('pid.on_timeout', STRING, 'hold',
+       "Node: after a target or command timeout 'hold' station where the ship is, or 'stop' "
+       '(PID off until the next target).', choices=('hold', 'stop')),
     _p('pid.heading.enabled', BOOL, False, 'Apply a yaw torque steering the heading.'),
     _p('pid.heading.kp', DOUBLE, 0.0, 'Heading proportional gain.', 'N m/rad', minimum=0.0),
     _p('pid.heading.ki', DOUBLE, 0.0, 'Heading integral gain.', 'N m/(rad s)', minimum=0.0),
@@ -170,13 +221,23 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'Linear velocity damping rate c (v decays as exp(-c t)).', '1/s',
        minimum=0.0, maximum=1.0e4),
 
+    # --- frames and TF (REP 105; ship_sim/ros/frames.py) ---------------------------------------
+    _p('frame_id', STRING, 'odom',
+       'Fixed frame of pose, odom and the sea (ENU, fixed to the sea; REP 103/105).'),
+    _p('child_frame_id', STRING, 'base_link',
+       "The ship's frame: the hull's mesh origin, x bow, y port, z up (REP 105)."),
+    _p('center_of_mass_frame_id', STRING, 'center_of_mass',
+       'Child of child_frame_id at the centre of mass; the wrench is stamped in it.'),
+    _p('publish_tf', BOOL, True,
+       'Publish /tf (odom -> base_link) and the latched /tf_static (needs tf2_msgs).',
+       read_only=True),
+
     # --- node and outputs (ROS 2) --------------------------------------------------------------
-    _p('frame_id', STRING, 'world', 'World frame (ENU, REP 103/105).'),
-    _p('child_frame_id', STRING, 'base_link', 'Body frame of the ship (x bow, y port, z up).'),
     _p('real_time_factor', DOUBLE, 1.0,
        'Simulated seconds per wall second; 0 = as fast as possible.', '',
        minimum=0.0, maximum=1000.0),
-    _p('publish_clock', BOOL, True, 'Publish /clock (simulation time).', read_only=True),
+    _p('publish_clock', BOOL, True, 'Publish /clock (simulation time); false with use_sim_time '
+       'true: follow an external /clock instead.', read_only=True),
     _p('publish_rate', DOUBLE, 0.0,
        'Rate of pose/twist/odom/wrench; 0 = every frame.', 'Hz', minimum=0.0, maximum=10000.0),
     _p('wave_height_rate', DOUBLE, 2.0, 'Rate of the wave_height grid; 0 = never.', 'Hz',
@@ -191,6 +252,46 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _p('on_instability', STRING, 'pause',
        "What to do when the state becomes non-finite or absurd: 'hold' the last good state, "
        "'reset', or 'pause'.", choices=INSTABILITY_ACTIONS),
+
+    # --- 3-D view: the sea around the ship (ship_sim/io/sea_view.py, docs/viewer.md) ----------
+    _p('sea_view.rate', DOUBLE, 2.0,
+       "Rate of the 'sea' marker (the sea around the ship, coloured by height); 0 = never.",
+       'Hz', minimum=0.0, maximum=1000.0),
+    _p('sea_view.size', DOUBLE, 50.0,
+       "Side of the square of sea drawn around the ship ('sea' marker, Rerun output).", 'm',
+       minimum=0.0, maximum=1.0e5, exclusive_minimum=True),
+    _p('sea_view.resolution', DOUBLE, 0.0,
+       'Vertex spacing of the drawn sea, rounded to whole ocean cells; 0 = one cell.', 'm',
+       minimum=0.0, maximum=1.0e4),
+    _p('rerun_path', STRING, '',
+       'Write a Rerun recording (.rrd: hull, sea, trajectory, forces) to this file; '
+       "'' = none (needs the viewer extra).", read_only=True),
+
+    # --- vessel commands over ROS (ship_sim/ros/commands.py, issue 11) ------------------------
+    _p('command_timeout', DOUBLE, 1.0,
+       'Node: cmd_vel and actuator commands not refreshed within this much sim time time out '
+       '(pid.on_timeout); 0 = never.', 's', minimum=0.0, maximum=1.0e6),
+    _p('cmd_vel_stamped', BOOL, True,
+       "Node: 'cmd_vel' is geometry_msgs/TwistStamped (in child_frame_id); false: plain Twist.",
+       read_only=True),
+
+    # --- IMO MSC.137(76) manoeuvres as ship-sim run scenarios (ship_sim/vessel/manoeuvres.py) --
+    _p('manoeuvre.kind', STRING, 'none',
+       "Offline runs: 'turning_circle' (rudder held from manoeuvre.start_time) or 'zigzag' "
+       '(rudder reversed at each manoeuvre.check_angle of heading change); figures in '
+       'summary.json.', choices=('none', 'turning_circle', 'zigzag'), read_only=True),
+    _p('manoeuvre.rudder_angle', DOUBLE, math.radians(35.0),
+       'Rudder angle of the manoeuvre (> 0: counter-clockwise seen from above, a turn to '
+       'starboard).', 'rad', minimum=-0.5 * math.pi, maximum=0.5 * math.pi, read_only=True),
+    _p('manoeuvre.check_angle', DOUBLE, math.radians(10.0),
+       'Zig-zag: heading change at which the rudder is reversed.', 'rad',
+       minimum=0.0, maximum=math.pi, exclusive_minimum=True, read_only=True),
+    _p('manoeuvre.start_time', DOUBLE, 20.0,
+       'Sim time of the rudder execute (straight approach before it).', 's',
+       minimum=0.0, maximum=1.0e6, read_only=True),
+    _p('manoeuvre.thrust', DOUBLE, 1.0,
+       'Thrust of the main propellers (thrusters along the bow axis) as a fraction of their '
+       'maximum, held through the manoeuvre.', '', minimum=0.0, maximum=1.0, read_only=True),
 
     # --- simulated sensors (ship_sim/sensors/) -------------------------------------------------
     _p('imu.enabled', BOOL, False,
@@ -236,6 +337,60 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _p('sensors.seed', INTEGER, 0,
        'Seed of the IMU and GNSS noise (same seed, same samples).', '',
        minimum=0, maximum=2**63 - 1, read_only=True),
+
+    # --- vessel: actuators, allocation, manoeuvring resistance, wind, current (ship_sim/vessel/)
+    _p('control.mode', STRING, 'force',
+       "'force': the PID force at the centre of mass (the thesis); 'actuators': controllers -> "
+       "thrust allocation -> thrusters and rudders, with resistance, wind and current; 'auto' "
+       '= actuators when the hull has actuators (every builtin), else force.',
+       choices=CONTROL_MODES, read_only=True),
+    _p('vessel.actuators', STRING, '',
+       "Actuators as a YAML/JSON list (docs/vessel.md); '' = the builtin hull's defaults, "
+       "'[]' = none.", read_only=True),
+    _p('vessel.form_factor', DOUBLE, 0.2,
+       'Form factor k of the ITTC-57 surge resistance (1 + k) C_F.', '',
+       minimum=0.0, maximum=5.0),
+    _p('vessel.kinematic_viscosity', DOUBLE, 1.1883e-6,
+       'Kinematic viscosity of the water (ITTC sea water at 15 C).', 'm^2/s',
+       minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    _p('vessel.wetted_area', DOUBLE, 0.0,
+       'Wetted area S of the surge resistance; 0 = from the mesh at the calm-water draft.',
+       'm^2', minimum=0.0, maximum=1.0e8),
+    _p('vessel.waterline_length', DOUBLE, 0.0,
+       'Length of the Reynolds number; 0 = the waterline length from the mesh.', 'm',
+       minimum=0.0, maximum=1.0e5),
+    _p('vessel.resistance_curve_speeds', DOUBLE_ARRAY, (),
+       'Speeds of a user surge resistance curve (replaces ITTC-57); empty = none.', 'm/s'),
+    _p('vessel.resistance_curve_forces', DOUBLE_ARRAY, (),
+       'Resistances at those speeds (increasing).', 'N'),
+    _p('vessel.crossflow_drag', DOUBLE, 0.8,
+       'Cross-flow drag coefficient C_D of the sway/yaw strips (Faltinsen 10.7).', '',
+       minimum=0.0, maximum=10.0),
+    _p('vessel.current_speed', DOUBLE, 0.0, 'Uniform current speed.', 'm/s',
+       minimum=0.0, maximum=20.0),
+    _p('vessel.current_direction', DOUBLE, 0.0,
+       'Direction the current flows to, counter-clockwise from +x.', 'rad',
+       minimum=-2.0 * math.pi, maximum=2.0 * math.pi),
+    _p('vessel.wind_from_ocean', BOOL, True,
+       'Wind on the ship = ocean.wind_speed and ocean.wind_direction; false = the two below.'),
+    _p('vessel.wind_speed', DOUBLE, 0.0,
+       'Wind speed on the ship when vessel.wind_from_ocean is false.', 'm/s',
+       minimum=0.0, maximum=100.0),
+    _p('vessel.wind_direction', DOUBLE, 0.0,
+       'Direction that wind travels to, counter-clockwise from +x.', 'rad',
+       minimum=-2.0 * math.pi, maximum=2.0 * math.pi),
+    _p('vessel.wind_coefficients', DOUBLE_ARRAY, (0.7, 0.9),
+       'Wind force coefficients [c_x, c_y] on the frontal and lateral above-water areas.', '',
+       length=2, minimum=0.0, maximum=5.0),
+    _p('vessel.air_density', DOUBLE, 1.225, 'Density of the air.', 'kg/m^3',
+       minimum=0.0, maximum=10.0),
+    _p('vessel.velocity_time_constant', DOUBLE, 5.0,
+       'Time constant of the velocity loop (surge, sway, yaw rate).', 's',
+       minimum=0.0, maximum=1.0e4, exclusive_minimum=True),
+    _p('vessel.station_period', DOUBLE, 60.0,
+       'Natural period of the station-keeping position/heading loop used when pid.enabled / '
+       'pid.heading.enabled are false (critically damped).', 's',
+       minimum=0.0, maximum=1.0e5, exclusive_minimum=True),
 )
 
 PARAMETERS_BY_NAME: dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}

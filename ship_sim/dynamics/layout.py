@@ -85,6 +85,12 @@ ROTATION_MODES = {'thesis': ROTATION_THESIS, 'momentum': ROTATION_MOMENTUM}
 HYDRO_CENTROID = 0
 HYDRO_CLIPPED = 1
 HYDRO_METHODS = {'centroid': HYDRO_CENTROID, 'clipped': HYDRO_CLIPPED}
+HYDRO_LEVEL = 2        # 'clipped' with hydrostatics.waterline 'level'
+# hydrodynamics.model (ship_sim/dynamics/kernel/radiation.py): the thesis' pressure alone, or
+# Cummins' linear radiation + excitation + added mass on the still-water hydrostatics
+HYDRODYNAMICS_THESIS = 0
+HYDRODYNAMICS_LINEAR = 1
+HYDRODYNAMICS_MODELS = {'thesis': HYDRODYNAMICS_THESIS, 'linear': HYDRODYNAMICS_LINEAR}
 
 # --- state vector ---------------------------------------------------------------------------
 STATE = Layout('state', 'S_', (
@@ -134,10 +140,17 @@ VERTEX = Layout('vertex', 'V_', (
     Field('corner0', 3, 'first corner, m'),
     Field('corner1', 3, 'second corner, m'),
     Field('corner2', 3, 'third corner, m'),
+    Field('level_moment', 9, '[n]x M, M = A/12 sum (corner - centroid)(...)^T, row-major, '
+                             'm^4 (torque term of the level waterline)'),
+    Field('level_moment_sum', 9, 'level_moment summed over this and all earlier rows, m^4'),
+    Field('radius_prefix', 1, 'max radius over this and all earlier rows, m'),
 ))
 V_CORNER0 = VERTEX.offset('corner0')
 V_CORNER1 = VERTEX.offset('corner1')
 V_CORNER2 = VERTEX.offset('corner2')
+V_LEVEL_MOMENT = VERTEX.offset('level_moment')
+V_LEVEL_MOMENT_SUM = VERTEX.offset('level_moment_sum')
+V_RADIUS_PREFIX = VERTEX.offset('radius_prefix')
 VERTEX_COLS = VERTEX.size
 
 # --- parameter vector -----------------------------------------------------------------------
@@ -171,6 +184,23 @@ PARAMS = Layout('params', 'P_', (
     Field('box_half', 3, 'its half extents, m'),
     Field('up', 3, 'the model z axis in the principal frame'),
     Field('reach', 1, 'max distance of a hull point from the model z axis through the COM, m'),
+    # vessel (control.mode actuators; ship_sim/dynamics/kernel/vessel.py), model frame
+    Field('model_axes', 9, 'A with model = A principal, row-major'),
+    Field('thrust_force', 3, "the actuators' force for the frame, model frame, N"),
+    Field('thrust_torque', 3, 'their torque about the COM, model frame, N m'),
+    Field('surge_coef', 1, '1/2 rho S (1 + k), kg/m'),
+    Field('surge_length_nu', 1, 'waterline length / kinematic viscosity, s/m'),
+    Field('surge_z', 1, 'model z of the surge resistance relative to the COM, m'),
+    Field('curve_count', 1, 'points of the user resistance curve (0 = ITTC-57)'),
+    Field('curve_speed', 16, 'its speeds, m/s (first 0)'),
+    Field('curve_force', 16, 'its resistances, N (first 0)'),
+    Field('strip_x', 40, 'cross-flow strip centres, model x relative to the COM, m'),
+    Field('strip_coef', 40, '1/2 rho C_D T dx per strip, kg/m'),
+    Field('strip_z', 40, 'model z of each strip force relative to the COM, m'),
+    Field('current', 3, 'current velocity, world, m/s'),
+    Field('wind', 3, 'true wind velocity, world, m/s (z unused)'),
+    Field('wind_coef', 2, '1/2 rho_air c_x A_F and 1/2 rho_air c_y A_L, kg/m'),
+    Field('wind_arm', 2, 'model x and z of the lateral windage centroid relative to the COM, m'),
 ))
 P_DENSITY = PARAMS.offset('density')
 P_GRAVITY = PARAMS.offset('gravity')
@@ -201,6 +231,24 @@ P_BOX_CENTER = PARAMS.offset('box_center')
 P_BOX_HALF = PARAMS.offset('box_half')
 P_UP = PARAMS.offset('up')
 P_REACH = PARAMS.offset('reach')
+P_MODEL_AXES = PARAMS.offset('model_axes')
+P_THRUST_FORCE = PARAMS.offset('thrust_force')
+P_THRUST_TORQUE = PARAMS.offset('thrust_torque')
+P_SURGE_COEF = PARAMS.offset('surge_coef')
+P_SURGE_LENGTH_NU = PARAMS.offset('surge_length_nu')
+P_SURGE_Z = PARAMS.offset('surge_z')
+P_CURVE_COUNT = PARAMS.offset('curve_count')
+P_CURVE_SPEED = PARAMS.offset('curve_speed')
+P_CURVE_FORCE = PARAMS.offset('curve_force')
+P_STRIP_X = PARAMS.offset('strip_x')
+P_STRIP_COEF = PARAMS.offset('strip_coef')
+P_STRIP_Z = PARAMS.offset('strip_z')
+P_CURRENT = PARAMS.offset('current')
+P_WIND = PARAMS.offset('wind')
+P_WIND_COEF = PARAMS.offset('wind_coef')
+P_WIND_ARM = PARAMS.offset('wind_arm')
+VESSEL_STRIPS = PARAMS.field('strip_x').size
+VESSEL_CURVE_POINTS = PARAMS.field('curve_speed').size
 PARAM_SIZE = PARAMS.size
 
 # --- integer mode vector --------------------------------------------------------------------
@@ -211,6 +259,8 @@ MODES = Layout('modes', 'M_', (
     Field('flat', 1, '1: calm water, the ocean is not sampled'),
     Field('trajectory', 1, '1: keyframe target'),
     Field('fixed_velocity', 1, '1: target velocity fixed even with a trajectory'),
+    Field('hydrodynamics', 1, 'HYDRODYNAMICS_THESIS or HYDRODYNAMICS_LINEAR'),
+    Field('vessel', 1, '1: thrust, resistance and wind in the kick (control.mode actuators)'),
 ))
 M_SUBSTEPS = MODES.offset('substeps')
 M_ROTATION = MODES.offset('rotation')
@@ -218,6 +268,8 @@ M_HYDRO = MODES.offset('hydro')
 M_FLAT = MODES.offset('flat')
 M_TRAJECTORY = MODES.offset('trajectory')
 M_FIXED_VELOCITY = MODES.offset('fixed_velocity')
+M_HYDRODYNAMICS = MODES.offset('hydrodynamics')
+M_VESSEL = MODES.offset('vessel')
 MODE_SIZE = MODES.size
 
 # --- output vector --------------------------------------------------------------------------
@@ -245,6 +297,7 @@ WINDOW = Layout('window', 'W_', (
     Field('zmax_frame', 1, 'bound on the surface (incl. sea level) inside the window for the '
                            'frame'),
     Field('zmax', 1, 'bound for the current evaluation inside the window'),
+    Field('zmin', 1, 'lower bound on the surface inside the window for the current evaluation'),
 ))
 W_J0 = WINDOW.offset('j0')
 W_I0 = WINDOW.offset('i0')
@@ -252,6 +305,7 @@ W_NX = WINDOW.offset('nx')
 W_NY = WINDOW.offset('ny')
 W_USE = WINDOW.offset('use')
 W_ZMAX_FRAME = WINDOW.offset('zmax_frame')
+W_ZMIN = WINDOW.offset('zmin')
 W_ZMAX = WINDOW.offset('zmax')
 WIN_INFO_SIZE = WINDOW.size
 
@@ -275,13 +329,49 @@ C_FORCE = CONTROL.offset('force')
 C_TORQUE_Z = CONTROL.offset('torque_z')
 CONTROL_SIZE = CONTROL.size
 
+# --- hydrodynamics.model linear: the block after PARAMS (params[PARAM_SIZE:]) ---------------
+# The radiation states z follow the state vector (state[STATE_SIZE:], n_states of them), so
+# snapshots carry them.  After this fixed header come the variable-size matrices, row-major:
+# C_r (6 x n), the column range of each state's block of A_r (2 x n), then per solver stage k
+# the exact flow of z over half its kick,
+# Phi_k (n x n) and Gamma_k (n x 6) (ship_sim/dynamics/kernel/radiation.py).
+HYDRO = Layout('hydro', 'H_', (
+    Field('n_states', 1, 'radiation states n'),
+    Field('exc_t0', 1, 'time of the excitation at the frame start, s'),
+    Field('exc_t1', 1, 'time of the excitation at the frame end, s'),
+    Field('exc0', 6, 'wave excitation force and moment at exc_t0, principal frame'),
+    Field('exc_rate0', 6, 'its time derivative at exc_t0'),
+    Field('exc1', 6, 'wave excitation at exc_t1, principal frame'),
+    Field('exc_rate1', 6, 'its time derivative at exc_t1'),
+    Field('inv_mass', 36, '(M + A_inf)^-1 about the COM, principal frame, row-major'),
+    Field('axes', 9, 'principal -> model axes (model = axes @ principal), row-major'),
+    Field('roll_axis', 3, 'the model x (roll) axis in the principal frame'),
+    Field('roll_linear', 1, 'viscous roll damping, linear part, N m s/rad'),
+    Field('roll_quadratic', 1, 'viscous roll damping, quadratic part, N m s^2/rad^2'),
+))
+H_N_STATES = HYDRO.offset('n_states')
+H_EXC_T0 = HYDRO.offset('exc_t0')
+H_EXC_T1 = HYDRO.offset('exc_t1')
+H_EXC0 = HYDRO.offset('exc0')
+H_EXC_RATE0 = HYDRO.offset('exc_rate0')
+H_EXC1 = HYDRO.offset('exc1')
+H_EXC_RATE1 = HYDRO.offset('exc_rate1')
+H_INV_MASS = HYDRO.offset('inv_mass')
+H_AXES = HYDRO.offset('axes')
+H_ROLL_AXIS = HYDRO.offset('roll_axis')
+H_ROLL_LINEAR = HYDRO.offset('roll_linear')
+H_ROLL_QUADRATIC = HYDRO.offset('roll_quadratic')
+HYDRO_SIZE = HYDRO.size
+
 #: Every layout, with the name of its size constant.
 LAYOUTS = {'STATE_SIZE': STATE, 'TRI_COLS': TRIANGLE, 'VERTEX_COLS': VERTEX,
            'PARAM_SIZE': PARAMS, 'MODE_SIZE': MODES, 'OUT_SIZE': OUT, 'WIN_INFO_SIZE': WINDOW,
-           'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL}
+           'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL, 'HYDRO_SIZE': HYDRO}
 
 __all__ = (['Field', 'Layout', 'LAYOUTS', 'HYDRO_CENTROID', 'HYDRO_CLIPPED', 'HYDRO_METHODS',
+            'HYDRODYNAMICS_THESIS', 'HYDRODYNAMICS_LINEAR', 'HYDRODYNAMICS_MODELS', 'HYDRO',
             'ROTATION_MOMENTUM', 'ROTATION_MODES', 'ROTATION_THESIS', 'STATE', 'TRIANGLE',
-            'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL']
+            'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL', 'VESSEL_STRIPS',
+            'VESSEL_CURVE_POINTS']
            + list(LAYOUTS)
            + [name for layout in LAYOUTS.values() for name in layout.constants()])

@@ -4,8 +4,10 @@
 (:class:`ship_sim.ocean.surface.OceanSurface`) from a :class:`~ship_sim.config.Config` unless they
 are given, and advances frames with ONE compiled call each (:func:`ship_sim.dynamics.kernel.
 advance_frame`: all solver sub-steps x all triangles).  Per frame the ocean is evaluated once
-(``height_and_rate`` at the frame's end time); the end grids of frame k are the start grids of
-frame k + 1 and the kernel interpolates between them at every sub-step's own time.
+(:meth:`OceanSurface.frame_grids <ship_sim.ocean.surface.OceanSurface.frame_grids>` at the
+frame's end, shared by every simulation on the same sea in this process); the end grids of
+frame k are the start grids of frame k + 1 and the kernel interpolates between them at every
+sub-step's own time.
 
 Frames: body frame = model frame translated to the centre of mass (x bow, y port, z up);
 positions, velocities, angular velocities, force and torque are world (ENU) quantities.
@@ -14,6 +16,7 @@ Simulation time = frame / ``solver.frame_rate``.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+import logging
 import math
 from typing import Optional
 
@@ -26,12 +29,15 @@ from ship_sim.dynamics import integrators
 from ship_sim.dynamics import kernel
 from ship_sim.dynamics import layout
 from ship_sim.dynamics.control import control_settings, Targets
-from ship_sim.dynamics.layout import OUT, PARAMS, STATE, TRIANGLE
+from ship_sim.dynamics.layout import OUT, PARAMS, STATE, TRIANGLE, VERTEX
 from ship_sim.errors import InstabilityError, MeshError, ParameterError
 from ship_sim.geometry import rotation
 from ship_sim.hull.equilibrium import solve_equilibrium
 from ship_sim.hull.loading import Hull, load_hull
+from ship_sim.ocean.shared import shared_surface
 from ship_sim.ocean.surface import OceanSurface
+from ship_sim.seakeeping import timedomain
+from ship_sim.vessel.model import vessel_for
 
 
 @dataclass(frozen=True)
@@ -61,6 +67,7 @@ class _Snapshot:
     frame: int
     grids: tuple
     ship_state: ShipState
+    vessel: object = None          # the vessel's actuator and autopilot state (or None)
 
 
 def _quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -81,13 +88,23 @@ class Simulation:
     """A rigid hull on the FFT ocean, advanced frame by frame (see the module docstring)."""
 
     def __init__(self, config: Config, hull: Optional[Hull] = None,
-                 ocean: Optional[OceanSurface] = None) -> None:
+                 ocean: Optional[OceanSurface] = None,
+                 hydrodynamics: Optional[timedomain.LinearModel] = None) -> None:
         self.config = config
         self.hull = load_hull(config) if hull is None else hull
-        self.ocean = OceanSurface(config) if ocean is None else ocean
+        # ships on the same sea in one process share one surface (computed once per frame)
+        self.ocean = shared_surface(config) if ocean is None else ocean
         self._targets = Targets()
         self._equilibrium_pose = None
         self._prepare_hull()
+        # control.mode actuators: thrusters, rudders, allocation, resistance (ship_sim/vessel/)
+        self.vessel = vessel_for(config, self.hull)
+        # hydrodynamics.model linear: the database's Cummins model (or ``hydrodynamics``, a
+        # ready LinearModel); None runs the thesis' model, hydrodynamics_note says why
+        self._hydro, self.hydrodynamics_note = timedomain.for_simulation(
+            config, self.hull, self.ocean, hydrodynamics)
+        if self.hydrodynamics_note:
+            logging.getLogger(__name__).info(self.hydrodynamics_note)
         self._configure()
         self.reset()
 
@@ -132,7 +149,20 @@ class Simulation:
         self._reach = float(np.max(np.linalg.norm(
             corners - (corners @ up)[:, :, None] * up, axis=2)))
         self._tri = np.ascontiguousarray(tri)
-        self._verts = np.ascontiguousarray(corners.reshape(-1, layout.VERTEX_COLS))
+        verts = np.zeros((len(area), layout.VERTEX_COLS))
+        verts[:, :9] = corners.reshape(-1, 9)              # corner0, corner1, corner2
+        # the 'level' waterline's torque term [n]x M, M = A/12 sum_i d_i d_i^T (the second
+        # moment of the triangle about its centroid, d_i = corner - centroid)
+        offsets = corners - r[:, None, :]
+        second = area[:, None, None] / 12.0 * np.einsum('fia,fib->fab', offsets, offsets)
+        cross = np.zeros((len(area), 3, 3))
+        cross[:, 0, 1], cross[:, 0, 2], cross[:, 1, 2] = -n[:, 2], n[:, 1], -n[:, 0]
+        cross[:, 1, 0], cross[:, 2, 0], cross[:, 2, 1] = n[:, 2], -n[:, 1], n[:, 0]
+        verts[:, VERTEX.span('level_moment')] = (cross @ second).reshape(-1, 9)
+        verts[:, VERTEX.span('level_moment_sum')] = np.cumsum((cross @ second).reshape(-1, 9),
+                                                              axis=0)
+        verts[:, layout.V_RADIUS_PREFIX] = np.maximum.accumulate(tri[:, layout.T_RADIUS])
+        self._verts = np.ascontiguousarray(verts)
         self._moments = moments
         self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)
         self._bow = axes[0, :].copy()                      # model x axis, principal coords
@@ -181,6 +211,12 @@ class Simulation:
         p[PARAMS.span('box_half')] = self._box[1]
         p[PARAMS.span('up')] = self._up
         p[layout.P_REACH] = self._reach
+        if self.vessel is not None:
+            # the autopilot acts through the actuators (once per frame), not as the PID force
+            for name in ('kp', 'ki', 'kd'):
+                p[PARAMS.span(name)] = 0.0
+            p[layout.P_HEADING_KP] = p[layout.P_HEADING_KI] = p[layout.P_HEADING_KD] = 0.0
+            self.vessel.pack(cfg, p, self._axes)
         if hasattr(self, '_params'):
             p[layout.P_GRID_T0] = self._params[layout.P_GRID_T0]
             p[layout.P_GRID_T1] = self._params[layout.P_GRID_T1]
@@ -190,22 +226,27 @@ class Simulation:
         modes[layout.M_SUBSTEPS] = substeps
         modes[layout.M_ROTATION] = rotation_mode
         modes[layout.M_HYDRO] = layout.HYDRO_METHODS[cfg['hydrostatics.method']]
+        if (modes[layout.M_HYDRO] == layout.HYDRO_CLIPPED
+                and cfg['hydrostatics.waterline'] == 'level'):
+            modes[layout.M_HYDRO] = layout.HYDRO_LEVEL
         modes[layout.M_FLAT] = 1 if self.ocean.is_flat else 0
         modes[layout.M_TRAJECTORY] = 1 if ctl.use_trajectory else 0
         modes[layout.M_FIXED_VELOCITY] = 1 if ctl.fixed_velocity else 0
+        modes[layout.M_VESSEL] = 0 if self.vessel is None else 1
+        if self._hydro is not None:     # Cummins (ship_sim/dynamics/kernel/radiation.py)
+            self._params = self._hydro.extend_params(p, cfg, self._axes, mass, self._moments,
+                                                     self._kick_coef)
+            modes[layout.M_HYDRODYNAMICS] = layout.HYDRODYNAMICS_LINEAR
+            modes[layout.M_FLAT] = 1    # the mesh integral: the still-water pressure only
         self._modes = modes
         self._key_times = ctl.trajectory_times
         self._key_pos = ctl.trajectory_positions
         self._limits = guard.limits_for(cfg, self.hull, self.ocean.sea_level)
 
-    def _grids(self, t: float) -> tuple:
-        """(eta, rate) of the ocean at time t, excluding sea level (flat: tiny zero grids)."""
-        if self.ocean.is_flat:
-            zero = np.zeros((1, 1))
-            return zero, zero
-        eta, rate = self.ocean.height_and_rate(t)
-        return (np.ascontiguousarray(eta, dtype=np.float64),
-                np.ascontiguousarray(rate, dtype=np.float64))
+    def _grids(self, frame: int) -> tuple:
+        """(eta, rate) of the ocean at frame ``frame``, excluding sea level (flat: tiny zero
+        grids); shared with the other simulations on this ocean (ship_sim/ocean/frames.py)."""
+        return self.ocean.frame_grids(self.frame_rate).grids(frame)
 
     def _initial_pose(self) -> tuple[np.ndarray, np.ndarray]:
         cfg = self.config
@@ -253,7 +294,7 @@ class Simulation:
         p[layout.P_GRID_T0] = self._grid_time
         p[layout.P_GRID_T1] = self._grid_time + 1.0
         p[layout.P_ZMAX] = self._outside_bound()
-        eta, rate = self._grid[0], self._grid[1]
+        eta, rate = self._kernel_grids(self._grid)
         out = np.zeros(layout.OUT_SIZE)
         self._state[layout.S_TIME] = self._grid_time
         kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
@@ -267,7 +308,16 @@ class Simulation:
         The window under the hull carries its own tight bound; outside it (a hull moving
         faster than the window's margin) nothing is assumed in a wavy sea.
         """
-        return self.ocean.sea_level if self.ocean.is_flat else math.inf
+        flat = self.ocean.is_flat or self._hydro is not None
+        return self.ocean.sea_level if flat else math.inf
+
+    def _kernel_grids(self, grids: tuple) -> tuple:
+        """The grids the kernel integrates the pressure on: still water under the linear
+        model (the waves enter as its excitation, not counted twice)."""
+        if self._hydro is None:
+            return grids
+        zero = np.zeros((1, 1))
+        return zero, zero
 
     # --- public API -------------------------------------------------------------------------
     @property
@@ -279,17 +329,25 @@ class Simulation:
     def frame(self) -> int:
         return self._frame
 
+    @property
+    def hydrodynamics(self) -> Optional[timedomain.Hydrodynamics]:
+        """The linear seakeeping model in use (hydrodynamics.model linear), else None."""
+        return self._hydro
+
     def reset(self) -> None:
         """Initial state from the configuration, controller integrators zero, ocean time 0."""
         self._targets = Targets()
+        if self.vessel is not None:
+            self.vessel.reset()
         self._configure()
-        self._state = np.zeros(layout.STATE_SIZE)
+        radiation_states = 0 if self._hydro is None else self._hydro.state_count
+        self._state = np.zeros(layout.STATE_SIZE + radiation_states)
         self._frame = 0
         position, orientation = self._initial_pose()
         self._set_pose(position, orientation, self.config['ship.initial_velocity'],
                        self.config['ship.initial_angular_velocity'])
         self._grid_time = 0.0
-        self._grid = self._grids(0.0)
+        self._grid = self._grids(0)
         self.state = self._evaluate_forces()
 
     def step(self, frames: int = 1) -> ShipState:
@@ -305,16 +363,20 @@ class Simulation:
             good = self.snapshot()
             t0 = self._frame / self.frame_rate
             t1 = (self._frame + 1) / self.frame_rate
-            end = self._grids(t1)
+            end = self._grids(self._frame + 1)
             p = self._params
             p[layout.P_GRID_T0] = t0
             p[layout.P_GRID_T1] = t1
             p[layout.P_ZMAX] = self._outside_bound()
             self._state[layout.S_TIME] = t0
+            start, stop = self._kernel_grids(self._grid), self._kernel_grids(end)
+            if self.vessel is not None:       # autopilot, allocation, actuators (held)
+                self.vessel.update(self, 1.0 / self.frame_rate, p)
+            if self._hydro is not None:
+                self._hydro.set_excitation(p, self._state, self._axes, self._bow, t0, t1)
             kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
                                  self._drift_coef, self._kick_coef, self._key_times,
-                                 self._key_pos, self._grid[0], self._grid[1], end[0], end[1],
-                                 out)
+                                 self._key_pos, start[0], start[1], stop[0], stop[1], out)
             self._frame += 1
             self._state[layout.S_TIME] = t1
             self._grid = end
@@ -351,7 +413,14 @@ class Simulation:
             yaw_value = _vector(yaw, 'target yaw', 1)[0]
             changes['yaw'] = float(math.remainder(yaw_value, 2.0 * math.pi))
         self._targets = replace(self._targets, **changes)
+        if self.vessel is not None:
+            self.vessel.resume()
         self._configure()
+
+    @property
+    def targets(self) -> Targets:
+        """The :meth:`set_target` overrides in force (fields None: the configured ones)."""
+        return self._targets
 
     def clear_targets(self) -> None:
         """Drop the :meth:`set_target` overrides: back to the configured (parameter) targets,
@@ -371,12 +440,14 @@ class Simulation:
         self._set_pose(report.position, report.orientation, np.zeros(3), np.zeros(3))
         self._state[STATE.span('integral')] = 0.0
         self._state[layout.S_HEADING] = 0.0
+        self._state[layout.STATE_SIZE:] = 0.0           # radiation states: at rest
         self.state = self._evaluate_forces()
         return report
 
     def snapshot(self) -> object:
         """An opaque copy of the dynamic state (pose, velocities, integrals, frame, ocean)."""
-        return _Snapshot(self._state.copy(), self._frame, self._grid, self.state)
+        return _Snapshot(self._state.copy(), self._frame, self._grid, self.state,
+                         None if self.vessel is None else self.vessel.snapshot())
 
     def restore(self, snapshot: object) -> None:
         """Return to a :meth:`snapshot` (configuration and targets stay as they are now)."""
@@ -387,6 +458,8 @@ class Simulation:
         self._grid = snapshot.grids
         self._grid_time = snapshot.frame / self.frame_rate
         self.state = snapshot.ship_state
+        if self.vessel is not None and snapshot.vessel is not None:
+            self.vessel.restore(snapshot.vessel)
 
     def render_vertices(self) -> np.ndarray:
         """Render mesh vertices in the world: p_cm + R (v_model - c_model), thesis (2.6)."""
@@ -395,13 +468,18 @@ class Simulation:
         return self.state.position + local @ rot.T
 
     def wave_height_grid(self, t: Optional[float] = None) -> np.ndarray:
-        """(N, N) world surface heights incl. sea level at time t (default: now), m."""
+        """(N, N) world surface heights incl. sea level at time t (default: now), m.
+
+        The exact grid: with ``ocean.precision`` float32 it is computed afresh (the solver's
+        recurrence grid differs from it by ~1e-7 m).
+        """
         n = self.ocean.grid_size
-        if t is None or float(t) == self._grid_time:
+        t = self._grid_time if t is None else float(t)
+        if t == self._grid_time and self.config['ocean.precision'] == 'float64':
             if self.ocean.is_flat:
                 return np.full((n, n), self.ocean.sea_level)
             return self._grid[0] + self.ocean.sea_level
-        return self.ocean.height_grid(float(t)) + self.ocean.sea_level
+        return self.ocean.height_grid(t) + self.ocean.sea_level
 
     def kernel_inputs(self) -> dict:
         """The kernel's current argument arrays (for benchmarks and tests; do not modify)."""

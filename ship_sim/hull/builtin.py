@@ -327,3 +327,70 @@ def builtin_hull(name: str, box_size: tuple[float, float, float] = (10.0, 4.0, 2
         return _cargo()
     raise MeshError(f"ship.mesh '{name}' is not a built-in hull; expected one of "
                     f"{', '.join(BUILTIN_NAMES)} or a mesh file.")
+
+
+# --- default actuators (control.mode actuators; format: ship_sim/vessel/actuators.py) --------
+
+#: Full-power thrust of builtin:cargo's propeller, N: the ITTC-57 resistance (form factor 0.2,
+#: wetted area 3,9xx m^2 from the mesh) at 15 knots, 218 kN, plus the rudder's drag in the
+#: slipstream, so full power gives about 15 knots (docs/vessel.md).
+CARGO_PROPELLER_THRUST = 2.25e5
+
+
+def builtin_actuators(name: str, box: tuple, mass: float) -> list[dict]:
+    """The default actuators of a built-in hull (model frame), [] for other meshes.
+
+    ``box`` = (low (3,), high (3,)) is the hull's bounding box (after ``ship.scale``), so the
+    mount points follow the scale; thrust scales with the cube of the length scale.
+    """
+    low, high = (np.asarray(b, float) for b in box)
+    size = high - low
+    if name == 'builtin:torus':
+        # four azimuth thrusters under the ring at 45 deg, thesis torus 2 m across: 60 N each
+        s = (size[0] / 3.0) ** 3
+        radius = 0.5 * (0.5 * size[0] + 0.5 * size[0] / 3.0) / math.sqrt(2.0)
+        z = low[2] + 0.1 * size[2]                   # under the 0.17 m draft at 500 kg
+        return [{'name': f'azimuth_{tag}', 'type': 'azimuth',
+                 'position': [sx * radius, sy * radius, z], 'max_forward': 60.0 * s,
+                 'time_constant': 0.5, 'rate_limit': 1.5}
+                for tag, sx, sy in (('fl', 1, 1), ('fr', 1, -1), ('rl', -1, 1),
+                                    ('rr', -1, -1))]
+    if name == 'builtin:box':
+        # two stern thrusters (together 0.025 m/s^2 at full power) and a bow tunnel thruster
+        thrust = 0.0125 * mass
+        x_stern, x_bow = low[0] + 0.05 * size[0], high[0] - 0.1 * size[0]
+        z = low[2] + 0.25 * size[2]
+        return [
+            {'name': 'stern_port', 'type': 'thruster', 'position': [x_stern, 0.25 * size[1], z],
+             'direction': [1.0, 0.0, 0.0], 'max_forward': thrust, 'max_reverse': thrust,
+             'time_constant': 1.0},
+            {'name': 'stern_starboard', 'type': 'thruster',
+             'position': [x_stern, -0.25 * size[1], z], 'direction': [1.0, 0.0, 0.0],
+             'max_forward': thrust, 'max_reverse': thrust, 'time_constant': 1.0},
+            {'name': 'bow_tunnel', 'type': 'thruster', 'position': [x_bow, 0.0, z],
+             'direction': [0.0, 1.0, 0.0], 'max_forward': 0.5 * thrust,
+             'max_reverse': 0.5 * thrust, 'time_constant': 1.0},
+        ]
+    if name == 'builtin:cargo':
+        s = size[0] / CARGO_LENGTH
+        keel = low[2]
+        return [
+            # fixed-pitch propeller, 4.5 m diameter, its shaft 2.3 m above the keel
+            {'name': 'propeller', 'type': 'thruster',
+             'position': [low[0] + 0.075 * size[0], 0.0, keel + 2.3 * s],
+             'direction': [1.0, 0.0, 0.0], 'max_forward': CARGO_PROPELLER_THRUST * s ** 3,
+             'max_reverse': 0.6 * CARGO_PROPELLER_THRUST * s ** 3, 'time_constant': 8.0,
+             'diameter': 4.5 * s},
+            # spade rudder in its slipstream: 1.8 % of L T, 35 deg, 2.3 deg/s (IMO SOLAS II-1)
+            {'name': 'rudder', 'type': 'rudder',
+             'position': [low[0] + 0.06 * size[0], 0.0, keel + 2.3 * s],
+             'area': 11.5 * s * s, 'aspect_ratio': 1.6, 'stall_angle': math.radians(40.0),
+             'max_angle': math.radians(35.0), 'rate_limit': math.radians(2.32),
+             'propeller': 'propeller'},
+            # bow tunnel thruster
+            {'name': 'bow_thruster', 'type': 'thruster',
+             'position': [high[0] - 0.1 * size[0], 0.0, keel + 2.0 * s],
+             'direction': [0.0, 1.0, 0.0], 'max_forward': 1.5e5 * s ** 3,
+             'max_reverse': 1.5e5 * s ** 3, 'time_constant': 3.0},
+        ]
+    return []

@@ -6,15 +6,19 @@ in the MCAP channel metadata, as rosbag2 does.  :class:`BagWriter` is a ``ship-s
 output writer (``open(out_dir, sim)``, ``write(state)``, ``close()``) producing ``DIR/bag``
 with the topics, types and offered QoS the node publishes -- the recorded entries of the one
 topic table, :data:`ship_sim.ros.topics.PUBLISHED` (``/clock``, pose, twist, twist_stamped,
-odom, wrench, wave_height, wave_height/info, hull, ``/tf``; ``docs/ros.md`` describes
-each) -- built from the same :mod:`ship_sim.ros.telemetry` numbers, every stamp and log
-time = simulation time.  Topics that would carry nothing are left out (``wave_height_rate``
-or ``hull_rate`` 0, ``publish_clock`` false: the table's ``requires``).  The simulated sensors'
+odom, wrench, wave_height, wave_height/info, hull, ``/tf``, ``/tf_static``; ``docs/ros.md``
+describes each) -- built from the same :mod:`ship_sim.ros.telemetry` and
+:mod:`ship_sim.ros.frames` numbers in the same REP 105 frames (pose, odometry and ``/tf`` of
+``base_link``, the mesh origin, in ``odom``; the wrench in ``center_of_mass``; ``/tf_static``
+once, at the first frame), every stamp and log time = simulation time.  Topics that would
+carry nothing are left out (``wave_height_rate`` or ``hull_rate`` 0, ``publish_clock`` or
+``publish_tf`` false: the table's ``requires``).  The simulated sensors'
 ``imu``, ``gps/fix`` and ``gps/vel`` (:data:`ship_sim.ros.topics.SENSOR_TOPICS`) are recorded
 when ``imu.enabled`` / ``gps.enabled``, with the node's readings
 (:mod:`ship_sim.sensors.suite`).
 
-The hull marker carries the render mesh in the body frame and the ship's pose (as the node's).
+The hull marker is the node's: the render mesh in mesh coordinates in ``base_link``,
+identity pose, ``frame_locked`` (a viewer places it by ``/tf``).
 Schedules follow the node: the first frame publishes everything, later frames publish a
 topic of rate r when an instant k / r lies in (previous time, time].  The node's
 ``/diagnostics`` (wall-clock status) has no offline counterpart and is not recorded.
@@ -35,7 +39,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 
 from ship_sim.errors import ShipSimError
-from ship_sim.ros import telemetry
+from ship_sim.ros import frames, telemetry
 from ship_sim.ros.topics import NODE_NAME, PUBLISHED, Qos as TopicQos, SENSOR_TOPICS, Topic
 from ship_sim.sensors.suite import SensorSuite
 
@@ -149,39 +153,49 @@ def clock_message(time_ns: int) -> Any:
     return _T['rosgraph_msgs/msg/Clock'](clock=_time(time_ns))
 
 
-def pose_message(state: Any, time_ns: int, frame_id: str) -> Any:
+def _base_link_pose(state: Any, center_of_mass: Sequence[float]) -> Any:
+    return _pose(*frames.base_link_pose(state.position, state.orientation, center_of_mass))
+
+
+def pose_message(state: Any, time_ns: int, frame_id: str,
+                 center_of_mass: Sequence[float]) -> Any:
+    """The pose of ``base_link`` (the mesh origin) in ``frame_id``, as the node's."""
     return _T['geometry_msgs/msg/PoseStamped'](
-        header=_header(time_ns, frame_id), pose=_pose(state.position, state.orientation))
+        header=_header(time_ns, frame_id), pose=_base_link_pose(state, center_of_mass))
 
 
-def twist_message(state: Any) -> Any:
-    linear, angular = telemetry.body_twist(state.orientation, state.velocity,
-                                           state.angular_velocity)
+def twist_message(state: Any, center_of_mass: Sequence[float]) -> Any:
+    """The twist of ``base_link`` in its own axes (REP 105)."""
+    linear, angular = frames.base_link_twist(state.orientation, state.velocity,
+                                             state.angular_velocity, center_of_mass)
     return _T['geometry_msgs/msg/Twist'](linear=_vector(linear), angular=_vector(angular))
 
 
-def twist_stamped_message(state: Any, time_ns: int, child_frame_id: str) -> Any:
+def twist_stamped_message(state: Any, time_ns: int, child_frame_id: str,
+                          center_of_mass: Sequence[float]) -> Any:
     """The body-frame twist of :func:`twist_message`, stamped, in ``child_frame_id``."""
     return _T['geometry_msgs/msg/TwistStamped'](
-        header=_header(time_ns, child_frame_id), twist=twist_message(state))
+        header=_header(time_ns, child_frame_id), twist=twist_message(state, center_of_mass))
 
 
-def odometry_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
+def odometry_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str,
+                     center_of_mass: Sequence[float]) -> Any:
     covariance = np.asarray(telemetry.ODOM_POSE_COVARIANCE, dtype=np.float64)
     return _T['nav_msgs/msg/Odometry'](
         header=_header(time_ns, frame_id), child_frame_id=child_frame_id,
         pose=_T['geometry_msgs/msg/PoseWithCovariance'](
-            pose=_pose(state.position, state.orientation), covariance=covariance),
+            pose=_base_link_pose(state, center_of_mass), covariance=covariance),
         twist=_T['geometry_msgs/msg/TwistWithCovariance'](
-            twist=twist_message(state),
+            twist=twist_message(state, center_of_mass),
             covariance=np.asarray(telemetry.ODOM_TWIST_COVARIANCE, dtype=np.float64)))
 
 
-def wrench_message(state: Any, time_ns: int, frame_id: str) -> Any:
+def wrench_message(state: Any, time_ns: int, center_of_mass_frame_id: str) -> Any:
+    """Force and torque about the centre of mass, in ``center_of_mass`` axes."""
+    force, torque = frames.center_of_mass_wrench(state.orientation, state.force, state.torque)
     return _T['geometry_msgs/msg/WrenchStamped'](
-        header=_header(time_ns, frame_id),
-        wrench=_T['geometry_msgs/msg/Wrench'](force=_vector(state.force),
-                                              torque=_vector(state.torque)))
+        header=_header(time_ns, center_of_mass_frame_id),
+        wrench=_T['geometry_msgs/msg/Wrench'](force=_vector(force), torque=_vector(torque)))
 
 
 def grid_message(grid: np.ndarray, time_ns: int, frame_id: str) -> Any:
@@ -200,30 +214,46 @@ def grid_info_message(grid_size: int, patch_size: float, sea_level: float,
         height=geometry.height, origin=_pose(geometry.origin, (0.0, 0.0, 0.0, 1.0)))
 
 
-def tf_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str) -> Any:
-    x, y, z, w = (float(v) for v in state.orientation)
-    transform = _T['geometry_msgs/msg/TransformStamped'](
-        header=_header(time_ns, frame_id), child_frame_id=child_frame_id,
+def _transform(time_ns: int, parent: str, child: str, translation: Sequence[float],
+               orientation: Sequence[float] = (0.0, 0.0, 0.0, 1.0)) -> Any:
+    x, y, z, w = (float(v) for v in orientation)
+    return _T['geometry_msgs/msg/TransformStamped'](
+        header=_header(time_ns, parent), child_frame_id=child,
         transform=_T['geometry_msgs/msg/Transform'](
-            translation=_vector(state.position),
+            translation=_vector(translation),
             rotation=_T['geometry_msgs/msg/Quaternion'](x=x, y=y, z=z, w=w)))
-    return _T['tf2_msgs/msg/TFMessage'](transforms=[transform])
 
 
-def hull_message(points: Sequence[Any], state: Any, time_ns: int, frame_id: str,
+def tf_message(state: Any, time_ns: int, frame_id: str, child_frame_id: str,
+               center_of_mass: Sequence[float]) -> Any:
+    """``/tf``: ``frame_id`` -> ``child_frame_id`` (base_link), the pose's transform."""
+    origin, orientation = frames.base_link_pose(state.position, state.orientation,
+                                                center_of_mass)
+    return _T['tf2_msgs/msg/TFMessage'](transforms=[
+        _transform(time_ns, frame_id, child_frame_id, origin, orientation)])
+
+
+def tf_static_message(config: Any, center_of_mass: Sequence[float], time_ns: int) -> Any:
+    """``/tf_static``: base_link -> center_of_mass and the enabled sensors' mounts."""
+    return _T['tf2_msgs/msg/TFMessage'](transforms=[
+        _transform(time_ns, entry.parent, entry.child, entry.translation)
+        for entry in frames.static_transforms(config, center_of_mass)])
+
+
+def hull_message(points: Sequence[Any], time_ns: int, child_frame_id: str,
                  namespace: str = HULL_NAMESPACE) -> Any:
-    """The node's hull marker: TRIANGLE_LIST of body-frame corner points (3 per face, model
-    frame relative to the COM) placed in ``frame_id`` by ``pose`` = the ship's pose, so
-    ``pose * points`` are the world render vertices (thesis 2.6).  ``points``: Point objects
-    from :func:`hull_points` (built once)."""
+    """The node's hull marker: TRIANGLE_LIST of the render mesh's corner points (3 per face,
+    mesh coordinates) in ``child_frame_id`` (base_link, the mesh origin) with identity pose,
+    ``frame_locked`` so a viewer moves it with ``/tf``.  ``points``: Point objects from
+    :func:`hull_points` (built once)."""
     marker = _T['visualization_msgs/msg/Marker']
     r, g, b, a = telemetry.HULL_COLOR
     return marker(
-        header=_header(time_ns, frame_id), ns=namespace, id=0, type=marker.TRIANGLE_LIST,
-        action=marker.ADD, pose=_pose(state.position, state.orientation),
-        scale=_vector((1.0, 1.0, 1.0)),
+        header=_header(time_ns, child_frame_id), ns=namespace, id=0,
+        type=marker.TRIANGLE_LIST, action=marker.ADD,
+        pose=_pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), scale=_vector((1.0, 1.0, 1.0)),
         color=_T['std_msgs/msg/ColorRGBA'](r=r, g=g, b=b, a=a),
-        lifetime=_T['builtin_interfaces/msg/Duration'](sec=0, nanosec=0), frame_locked=False,
+        lifetime=_T['builtin_interfaces/msg/Duration'](sec=0, nanosec=0), frame_locked=True,
         points=list(points), colors=[], texture_resource='',
         texture=_T['sensor_msgs/msg/CompressedImage'](
             header=_header(0, ''), format='', data=np.zeros(0, dtype=np.uint8)),
@@ -274,10 +304,9 @@ def gps_velocity_message(sample: Any, time_ns: int, frame_id: str) -> Any:
 
 
 def hull_points(hull: Any) -> list[Any]:
-    """Body-frame corner Points of the render mesh (``telemetry.hull_triangles``)."""
-    body = telemetry.hull_triangles(np.asarray(hull.render_vertices) - hull.center_of_mass,
-                                    hull.render_faces)
-    return [_point(p) for p in body]
+    """Corner Points of the render mesh in mesh coordinates (``telemetry.hull_triangles``)."""
+    corners = telemetry.hull_triangles(np.asarray(hull.render_vertices), hull.render_faces)
+    return [_point(p) for p in corners]
 
 
 class RateGate:
@@ -334,8 +363,11 @@ class BagWriter:
         config = sim.config
         self.sim = sim
         self.bag = BagFile(os.path.join(out_dir, self.name), overwrite=True)
-        self.frame_id = config['frame_id']
-        self.child_frame_id = config['child_frame_id']
+        self.frames = frames.frame_names(config)
+        self.frame_id = self.frames.odom
+        self.child_frame_id = self.frames.base_link
+        self.tf = bool(config['publish_tf'])
+        self._static_written = False
         publish_rate = config['publish_rate']
         self.state_gate = RateGate(publish_rate if publish_rate > 0 else None)
         self.grid_gate = RateGate(config['wave_height_rate'])
@@ -353,17 +385,25 @@ class BagWriter:
         time_ns = nanoseconds(state.time)
         if self.clock:
             bag.write('/clock', clock_message(time_ns), time_ns)
+        center_of_mass = self.sim.hull.center_of_mass
+        if self.tf and not self._static_written:
+            bag.write('/tf_static', tf_static_message(self.sim.config, center_of_mass,
+                                                      time_ns), time_ns)
+            self._static_written = True
         if self.state_gate.due(state.time):
-            bag.write(self.topic('pose'), pose_message(state, time_ns, self.frame_id), time_ns)
-            bag.write(self.topic('twist'), twist_message(state), time_ns)
+            bag.write(self.topic('pose'), pose_message(state, time_ns, self.frame_id,
+                                                       center_of_mass), time_ns)
+            bag.write(self.topic('twist'), twist_message(state, center_of_mass), time_ns)
             bag.write(self.topic('twist_stamped'), twist_stamped_message(
-                state, time_ns, self.child_frame_id), time_ns)
+                state, time_ns, self.child_frame_id, center_of_mass), time_ns)
             bag.write(self.topic('odom'), odometry_message(
-                state, time_ns, self.frame_id, self.child_frame_id), time_ns)
-            bag.write(self.topic('wrench'), wrench_message(state, time_ns, self.frame_id),
+                state, time_ns, self.frame_id, self.child_frame_id, center_of_mass), time_ns)
+            bag.write(self.topic('wrench'), wrench_message(state, time_ns,
+                                                           self.frames.center_of_mass),
                       time_ns)
-            bag.write('/tf', tf_message(state, time_ns, self.frame_id, self.child_frame_id),
-                      time_ns)
+            if self.tf:
+                bag.write('/tf', tf_message(state, time_ns, self.frame_id,
+                                            self.child_frame_id, center_of_mass), time_ns)
         if self.grid_gate.due(state.time):
             ocean = self.sim.ocean
             if not self._info_written:
@@ -376,8 +416,8 @@ class BagWriter:
         if self.hull_gate.due(state.time):
             if self._hull_points is None:
                 self._hull_points = hull_points(self.sim.hull)
-            bag.write(self.topic('hull'), hull_message(self._hull_points, state, time_ns,
-                                                       self.frame_id), time_ns)
+            bag.write(self.topic('hull'), hull_message(self._hull_points, time_ns,
+                                                       self.child_frame_id), time_ns)
         if self.sensors is not None:
             self._write_sensors(state, time_ns)
 
@@ -386,11 +426,11 @@ class BagWriter:
         config, bag = self.sim.config, self.bag
         readings = self.sensors.update(state, config)
         if readings.imu is not None:
-            bag.write(self.topic('imu'), imu_message(readings.imu, time_ns,
-                                                     config['imu.frame_id']), time_ns)
+            bag.write(self.topic('imu'), imu_message(readings.imu, time_ns, self.frames.imu),
+                      time_ns)
         if readings.gnss is not None:
             bag.write(self.topic('gps/fix'), navsat_fix_message(
-                readings.gnss, time_ns, config['gps.frame_id']), time_ns)
+                readings.gnss, time_ns, self.frames.gps), time_ns)
             bag.write(self.topic('gps/vel'), gps_velocity_message(
                 readings.gnss, time_ns, self.frame_id), time_ns)
 

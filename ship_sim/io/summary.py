@@ -20,7 +20,11 @@ gravity, sea level and the PID target) into a flat dict a person compares runs b
   quarter of the run (does a motion decay or grow?); ``min_draft`` (negative: the hull left
   the water), ``min_top_height`` (the hull's highest point above the sea level; negative:
   fully submerged); ``force_roughness`` / ``torque_roughness``: how jerky the vertical
-  hydrostatic force and the torque magnitude are from frame to frame (:func:`roughness`).
+  hydrostatic force and the torque magnitude are from frame to frame (:func:`roughness`);
+- ``manoeuvre`` (with ``manoeuvre.kind`` turning_circle or zigzag): the IMO MSC.137(76)
+  figures of :mod:`ship_sim.vessel.manoeuvres` -- advance, transfer, tactical and steady
+  turning diameters (m and ship lengths), or the zig-zag's initial turning time and distance
+  and first and second overshoot angles (deg) -- with IMO's limits and ``imo_pass``.
 """
 from __future__ import annotations
 
@@ -33,6 +37,7 @@ import numpy as np
 
 from ship_sim.geometry.rotation import euler_angles, quaternion_matrices, tilt_angles
 from ship_sim.io.trajectory import state_row, Trajectory
+from ship_sim.vessel.manoeuvres import figures_of, ship_length
 
 
 # --- signals -------------------------------------------------------------------------------
@@ -195,7 +200,17 @@ def summarize(trajectory: Trajectory, hull: Any = None, config: Any = None) -> d
         target = target_path(config, trajectory.time)
         if target is not None:
             summary['tracking'] = tracking(trajectory, target)
+        if config['manoeuvre.kind'] != 'none' and hull is not None:
+            summary['manoeuvre'] = manoeuvre(trajectory, hull, config)
     return summary
+
+
+def manoeuvre(trajectory: Trajectory, hull: Any, config: Any) -> dict[str, Any]:
+    """The IMO figures of the run's manoeuvre (``manoeuvre.*``), the heading from the yaw."""
+    yaw = euler_angles(trajectory.orientation)[:, 2]
+    return figures_of(config['manoeuvre.kind'], trajectory.time, trajectory.position, yaw,
+                      float(config['manoeuvre.start_time']),
+                      float(config['manoeuvre.check_angle']), ship_length(hull))
 
 
 def tracking(trajectory: Trajectory, target: np.ndarray) -> dict[str, float]:

@@ -437,6 +437,153 @@ class OchiHubble(Spectrum):
         return (self.hs1 ** 2 + self.hs2 ** 2) / 16.0
 
 
+# --- regular waves ---------------------------------------------------------------------------
+#: Steepest regular wave accepted: height / wavelength (Michell 1893, the breaking limit ~1/7).
+MAX_STEEPNESS = 1.0 / 7.0
+#: A component's wave vector must lie this close (in cycles over the patch) to a grid mode.
+WHOLE_WAVELENGTH_TOLERANCE = 1e-3
+#: Shortest and longest regular-wave period accepted (s).
+REGULAR_PERIOD_RANGE = (0.5, 60.0)
+
+
+@dataclass(frozen=True)
+class WaveComponent:
+    """One regular wave: eta = amplitude cos(k (x cos d + y sin d) - omega t + phase)."""
+
+    amplitude: float  # m
+    period: float  # s
+    direction: float  # rad, direction of travel, counter-clockwise from +x
+    phase: float  # rad
+    omega: float  # rad/s
+    wavenumber: float  # rad/m, finite-depth dispersion
+
+
+def ramp(t: Any, ramp_time: float) -> tuple[np.ndarray, np.ndarray]:
+    """Ramp-in factor r(t) = (1 - cos(pi t / T)) / 2 for t < T (1 after, 0 before 0) and dr/dt."""
+    t = np.asarray(t, dtype=np.float64)
+    if ramp_time <= 0.0:
+        return np.ones_like(t), np.zeros_like(t)
+    u = np.clip(t / ramp_time, 0.0, 1.0)
+    inside = (t > 0.0) & (t < ramp_time)
+    r = 0.5 * (1.0 - np.cos(math.pi * u))
+    dr = np.where(inside, 0.5 * math.pi / ramp_time * np.sin(math.pi * u), 0.0)
+    return r, dr
+
+
+def regular_components(values: Mapping[str, Any]) -> list[WaveComponent]:
+    """The regular sea's components: ``ocean.wave_amplitude``, ``wave_period``,
+    ``wave_direction``, ``wave_phase`` and the quadruples of ``ocean.wave_components``;
+    ParameterError (one sentence) for a value out of range or a wave steeper than breaking."""
+    g, depth = values['gravity'], values['ocean.depth']
+    first = (values['ocean.wave_amplitude'], values['ocean.wave_period'],
+             values['ocean.wave_direction'], values['ocean.wave_phase'])
+    extra = tuple(values['ocean.wave_components'])
+    if len(extra) % 4:
+        raise ParameterError(f"parameter 'ocean.wave_components' expects [amplitude, period, "
+                             f'direction, phase] quadruples, got {len(extra)} numbers.')
+    quads = [first] + [extra[i:i + 4] for i in range(0, len(extra), 4)]
+    out = []
+    for n, (a, period, direction, phase) in enumerate(quads):
+        label = ('ocean.wave_amplitude/ocean.wave_period' if n == 0
+                 else f'ocean.wave_components entry {n}')
+        if not all(math.isfinite(float(v)) for v in (a, period, direction, phase)):
+            raise ParameterError(f'{label} expects finite numbers.')
+        if not 0.0 <= a <= 30.0:
+            raise ParameterError(f'{label} expects an amplitude from 0 to 30 m, got {a:g} m.')
+        lo, hi = REGULAR_PERIOD_RANGE
+        if not lo <= period <= hi:
+            raise ParameterError(f'{label} expects a period from {lo:g} to {hi:g} s, '
+                                 f'got {period:g} s.')
+        omega = 2.0 * math.pi / period
+        k = float(wavenumber(omega, depth, g))
+        steepness = 2.0 * a * k / (2.0 * math.pi)
+        if steepness > MAX_STEEPNESS:
+            raise ParameterError(
+                f'{label}: a {a:g} m amplitude at {period:g} s is steeper than a wave can be '
+                f'(height/wavelength {steepness:.3g} > 1/7, the breaking limit); lower the '
+                f'amplitude below {MAX_STEEPNESS * math.pi / k:.3g} m.')
+        out.append(WaveComponent(float(a), float(period), float(direction), float(phase),
+                                 omega, k))
+    return out
+
+
+def regular_grid_check(values: Mapping[str, Any]) -> Optional[str]:
+    """The sentence refusing a regular sea the periodic patch cannot hold, or None: each
+    component must fit a whole number of wavelengths along x and y and have at least 4 grid
+    cells per wavelength."""
+    try:
+        components = regular_components(values)
+    except ParameterError as error:
+        return str(error)
+    size, n = values['ocean.patch_size'], values['ocean.grid_size']
+    for c in components:
+        if c.amplitude == 0.0:
+            continue
+        lam = 2.0 * math.pi / c.wavenumber
+        cycles = np.array([math.cos(c.direction), math.sin(c.direction)]) * size / lam
+        whole = np.round(cycles)
+        if np.any(np.abs(cycles - whole) > WHOLE_WAVELENGTH_TOLERANCE):
+            axis = int(np.argmax(np.abs(cycles)))
+            per = lam / abs(math.cos(c.direction) if axis == 0 else math.sin(c.direction))
+            lower = max(1, math.floor(size / per))
+            hint = (f'use ocean.patch_size {lower * per:.6g} m or {(lower + 1) * per:.6g} m'
+                    if abs(cycles[1 - axis]) < WHOLE_WAVELENGTH_TOLERANCE
+                    or np.allclose(np.abs(np.sin(2 * c.direction)), 0.0, atol=1e-12)
+                    else 'use a direction along an axis (0, pi/2, ...) or atan2(m, n) for '
+                    'integers m, n, and a patch size of whole wavelengths')
+            return (f"parameter 'ocean.patch_size' {size:g} m does not hold a whole number of "
+                    f'{lam:.6g} m wavelengths of the {c.period:g} s wave along direction '
+                    f'{c.direction:g} rad ({cycles[0]:.4g} along x, {cycles[1]:.4g} along y); '
+                    f'{hint}.')
+        if np.max(np.abs(whole)) >= n / 2 or size / n > lam / 4.0:
+            need = int(2 ** math.ceil(math.log2(max(8.0, 4.0 * size / lam))))
+            return (f"parameter 'ocean.grid_size' expects at least {need} cells over "
+                    f"'ocean.patch_size' {size:g} m for the {lam:.4g} m wavelength of the "
+                    f'{c.period:g} s wave (4 cells per wavelength), got {n}.')
+    return None
+
+
+@dataclass(frozen=True, eq=False)
+class Regular(Spectrum):
+    """A sum of regular waves (a line spectrum): S is zero between the lines; ``m0`` is
+    sum a^2 / 2 and the peak is the component of largest amplitude."""
+
+    components: tuple = ()
+    ramp_time: float = 0.0
+    name = 'regular'
+
+    def _density(self, w: np.ndarray) -> np.ndarray:
+        return np.zeros_like(w)
+
+    @functools.cached_property
+    def peak_frequency(self) -> float:
+        live = [c for c in self.components if c.amplitude > 0.0]
+        return max(live, key=lambda c: c.amplitude).omega if live else math.nan
+
+    @functools.cached_property
+    def m0(self) -> float:
+        return float(sum(c.amplitude ** 2 for c in self.components) / 2.0)
+
+    def grid_amplitudes(self, kx: np.ndarray, ky: np.ndarray, omega: np.ndarray,
+                        patch_size: float) -> tuple[np.ndarray, np.ndarray]:
+        """Tessendorf amplitudes h0 (fftfreq order) holding the components exactly, and omega
+        with each component's own 2 pi / T at its mode (and the mirror mode): with
+        h(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{i w t}, h0(k_c) = a e^{i phase} / 2 gives
+        a cos(k_c . x - w t + phase)."""
+        n = kx.shape[0]
+        h0 = np.zeros(kx.shape, dtype=np.complex128)
+        omega = np.array(omega, dtype=np.float64, copy=True)
+        for c in self.components:
+            if c.amplitude == 0.0:
+                continue
+            cycles = np.round(np.array([math.cos(c.direction), math.sin(c.direction)])
+                              * c.wavenumber * patch_size / (2.0 * math.pi)).astype(int)
+            j, i = int(cycles[0]) % n, int(cycles[1]) % n  # [ky index, kx index]
+            h0[i, j] += 0.5 * c.amplitude * complex(math.cos(c.phase), math.sin(c.phase))
+            omega[i, j] = omega[(-i) % n, (-j) % n] = c.omega
+        return h0, omega
+
+
 # --- from the parameter table ---------------------------------------------------------------
 def _base_jonswap(values: Mapping[str, Any]) -> Jonswap:
     g = values['gravity']
@@ -466,6 +613,8 @@ def spectrum_from_config(values: Mapping[str, Any]) -> Spectrum:
     tp = values['ocean.peak_period']
     if name == 'flat':
         return Flat()
+    if name == 'regular':  # no rescaling: the amplitudes are given
+        return Regular(tuple(regular_components(values)), values['ocean.wave_ramp_time'])
     if name == 'phillips':
         spectrum: Spectrum = Phillips(values['ocean.phillips_alpha'], u, g)
     elif name == 'pierson_moskowitz':
@@ -495,7 +644,7 @@ def spectrum_from_config(values: Mapping[str, Any]) -> Spectrum:
             spectrum = OchiHubble.from_hs(law)
     else:
         raise ParameterError(f'ocean.spectrum expects one of flat, phillips, pierson_moskowitz, '
-                             f'jonswap, tma, ochi, got {name!r}.')
+                             f'jonswap, tma, ochi, regular, got {name!r}.')
     if hs > 0.0:
         spectrum = spectrum.rescaled(hs)
     return spectrum

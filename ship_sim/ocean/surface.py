@@ -26,7 +26,7 @@ from scipy import fft
 from ship_sim.config import Config
 from ship_sim.config.checks import check_patch_size
 from ship_sim.errors import ParameterError
-from ship_sim.ocean import dispersion, sampler, spectra, spreading
+from ship_sim.ocean import dispersion, frames, sampler, spectra, spreading
 
 #: Each k-cell's variance is the mean of Psi over OVERSAMPLE x OVERSAMPLE points of the cell
 #: (the midpoint rule Psi(k) dk^2 misjudges the few cells under a narrow, directional peak).
@@ -89,7 +89,7 @@ class OceanSurface:
         self.k = np.hypot(self.kx, self.ky)
         self.omega = dispersion.angular_frequency(self.k, self.depth, self.gravity)
 
-        if self.is_flat:
+        if self.is_flat or self.spectrum.name == 'regular':   # regular: its lines set below
             variance = np.zeros((n, n))
         else:
             variance = self._cell_mean_psi(dk, max(int(oversample), 1)) * dk * dk / 2.0
@@ -103,6 +103,14 @@ class OceanSurface:
         rng = np.random.default_rng(self.seed)
         xi = rng.standard_normal((2, n, n))
         self._set_amplitudes((xi[0] + 1j * xi[1]) * np.sqrt(variance / 2.0))
+        # Regular waves (spectra.Regular): each component exactly on its grid mode, with its
+        # own omega = 2 pi / T there; r(t) ramps them in (height_grid, height_and_rate).
+        self.ramp_time = float(getattr(self.spectrum, 'ramp_time', 0.0))
+        if self.spectrum.name == 'regular' and self.spectrum.m0 > 0.0:
+            h0, self.omega = self.spectrum.grid_amplitudes(self.kx, self.ky, self.omega,
+                                                           self.patch_size)
+            self.mode_variance = np.abs(h0) ** 2          # 2 sum P = sum a^2 / 2
+            self._set_amplitudes(h0)
 
     def _set_amplitudes(self, h0: np.ndarray) -> None:
         n = self.grid_size
@@ -122,6 +130,7 @@ class OceanSurface:
         self.is_flat = not np.any(h0)
         self._cache_t: Optional[float] = None
         self._cache_grid: Optional[np.ndarray] = None
+        self._frame_grids: dict[float, frames.FrameGrids] = {}
 
     def with_amplitudes(self, h0: np.ndarray) -> 'OceanSurface':
         """A copy of this surface with Tessendorf amplitudes ``h0`` ((N, N) complex, fftfreq
@@ -129,6 +138,14 @@ class OceanSurface:
         other = copy.copy(self)
         other._set_amplitudes(h0)
         return other
+
+    def frame_grids(self, frame_rate: float) -> frames.FrameGrids:
+        """The solver's grids frame by frame at ``frame_rate`` (:mod:`ship_sim.ocean.frames`),
+        one object per rate, shared by every simulation on this surface."""
+        rate = float(frame_rate)
+        if rate not in self._frame_grids:
+            self._frame_grids[rate] = frames.FrameGrids(self, rate)
+        return self._frame_grids[rate]
 
     # --- spectrum on the grid --------------------------------------------------------------
     def variance_spectrum(self, kx: Any, ky: Any, resolution: Any = None) -> np.ndarray:
@@ -199,7 +216,8 @@ class OceanSurface:
             return self._choppy(t)[0]
         e = np.exp(-1j * self._omega_half * t)
         spec = self._a_half * e + self._b_half * np.conj(e)        # thesis (2.17)
-        return fft.irfft2(spec, s=(n, n), norm='forward')          # thesis (2.18)
+        eta = fft.irfft2(spec, s=(n, n), norm='forward')           # thesis (2.18)
+        return eta * spectra.ramp(t, self.ramp_time)[0] if self.ramp_time > 0.0 else eta
 
     def height_and_rate(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Heights (m) and their time derivative (m/s) at ``t``: one complex inverse FFT.
@@ -215,6 +233,9 @@ class OceanSurface:
             return self._choppy(t)
         both = _height_plus_i_rate(self._a, self._b, self.omega, t)
         z = fft.ifft2(both, norm='forward', overwrite_x=True)
+        if self.ramp_time > 0.0:                   # ramped regular waves: r eta, r eta_t + r' eta
+            r, dr = spectra.ramp(t, self.ramp_time)
+            return np.ascontiguousarray(r * z.real), np.ascontiguousarray(r * z.imag + dr * z.real)
         return np.ascontiguousarray(z.real), np.ascontiguousarray(z.imag)
 
     def lagrangian_fields(self, t: float, with_rate: bool = True) -> dict[str, np.ndarray]:

@@ -38,21 +38,23 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock as ClockMessage
 from std_srvs.srv import SetBool, Trigger
 
 from ship_sim.config import Config
 from ship_sim.dynamics.simulation import Simulation
 from ship_sim.errors import InstabilityError, ShipSimError
 from ship_sim.ros import arguments, telemetry
+from ship_sim.ros.commands import VesselTopics
 from ship_sim.ros.interfaces import message_class, qos_profile
-from ship_sim.ros.pacing import Pacer
+from ship_sim.ros.pacing import ClockFollower, Pacer
 from ship_sim.ros.parameters import ParameterBridge, WARN_PERIOD
-from ship_sim.ros.publishing import Publishing
+from ship_sim.ros.publishing import Publishing, stamp
 from ship_sim.ros.status import (format_vector, RateMeter, Statistics, status_report,
                                  StatusReport)
 from ship_sim.ros.stepping import Stepper
-from ship_sim.ros.targets import TargetArbiter
-from ship_sim.ros.topics import NODE_NAME, SUBSCRIBED_BY_NAME
+from ship_sim.ros.targets import hold_station_target, TargetArbiter
+from ship_sim.ros.topics import CLOCK_IN, NODE_NAME, SUBSCRIBED_BY_NAME
 
 
 class ShipSimNode(Node):
@@ -63,6 +65,9 @@ class ShipSimNode(Node):
     sentence of a held unstable frame, or None), ``statistics`` (counters and costs,
     :class:`~ship_sim.ros.status.Statistics`) and ``publishing``.
     """
+
+    PROGRAM = 'ship_sim_node'   # the console script, in error sentences
+    finished = False            # True: nothing left to do, main() returns (lifecycle shutdown)
 
     def __init__(self, node_name: str = NODE_NAME, *,
                  simulation_factory: Optional[Callable[[Config], Any]] = None,
@@ -87,19 +92,37 @@ class ShipSimNode(Node):
     def _build(self, simulation_factory: Optional[Callable[[Config], Any]],
                global_arguments: Optional[Sequence[str]], node_kwargs: dict,
                started: float) -> None:
-        """Everything but the rclpy node itself; the timer starts last, after the warm-up."""
+        """Everything but the rclpy node itself; the timer starts last, after the warm-up.
+
+        The three phases are those of the lifecycle node (``ship_sim/ros/lifecycle.py``):
+        construction, configure, activate.
+        """
+        self._declare(global_arguments, node_kwargs)
+        self._configure(simulation_factory, started)
+        self._activate()
+
+    def _declare(self, global_arguments: Optional[Sequence[str]], node_kwargs: dict) -> None:
+        """Every parameter of the table, declared, and the callbacks that validate later sets."""
         self._allow_undeclared = bool(node_kwargs.get('allow_undeclared_parameters'))
         self.statistics = Statistics()
         self.parameter_bridge = ParameterBridge(self, self.statistics)
         self.parameter_bridge.declare(self._override_names(global_arguments, node_kwargs))
+        self.parameter_bridge.connect(self._apply_parameters)
+
+    def _configure(self, simulation_factory: Optional[Callable[[Config], Any]],
+                   started: float) -> None:
+        """The simulation (ocean, hull, the kernel warmed up), publishers, subscriptions and
+        services; no timer yet."""
         self.simulation = (simulation_factory or Simulation)(self.config)
+        if getattr(self.simulation, 'hydrodynamics_note', ''):   # linear -> thesis, and why
+            self.get_logger().info(self.simulation.hydrodynamics_note)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = False
         self.instability: Optional[str] = None
         self.targets = TargetArbiter()
+        self._stopped_on_timeout = False  # pid.on_timeout 'stop' switched the PID off
         self._status = RateMeter(self._now(), self.simulation.state.time)
         self._diagnostics = RateMeter(self._now(), self.simulation.state.time)
-        self.parameter_bridge.connect(self._apply_parameters)
 
         self.publishing = Publishing(self, self.simulation, self.config)
         subscriptions = (('target_pose', self._on_target_pose),
@@ -109,6 +132,10 @@ class ShipSimNode(Node):
             topic = SUBSCRIBED_BY_NAME[name]
             self.create_subscription(message_class(topic.type), name, callback,
                                      qos_profile(topic.qos))
+        # cmd_vel, thruster/azimuth/rudder commands, actuators/state: control.mode actuators
+        self.vessel_topics = (VesselTopics(self, self.simulation, self.config,
+                                           self._warn_command)
+                              if getattr(self.simulation, 'vessel', None) is not None else None)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/set_paused', self._on_set_paused)
         self.create_service(Trigger, '~/step', self._on_step)
@@ -116,23 +143,39 @@ class ShipSimNode(Node):
 
         frame_rate = self.config['solver.frame_rate']
         period = 1.0 / frame_rate
-        self._pacer = Pacer(frame_rate, self.config['real_time_factor'])
+        # use_sim_time with publish_clock false: follow an external /clock (read at start-up)
+        if self.get_parameter('use_sim_time').value and not self.config['publish_clock']:
+            self._pacer = ClockFollower(frame_rate)
+            self.create_subscription(ClockMessage, '/clock', self._on_clock,
+                                     qos_profile(CLOCK_IN))
+            pace = 'following the external /clock'
+        else:
+            self._pacer = Pacer(frame_rate, self.config['real_time_factor'])
+            pace = f"real-time factor {self.config['real_time_factor']:g}"
+        self.publishing.time_base = self._pacer      # where the stamps lie
         warm_up = self._warm_up()
         self.stepper = Stepper(self.simulation, self.statistics, self._publish_stepped,
                                self._now, period)
         self.publishing.wave_info()
-        self.publishing.frame(self.simulation.state, self.config, force=True)
-        self._pacer.restart(self._now(), self.simulation.state.frame)
-        self._timer = self.create_timer(period, self._on_timer, clock=self._steady)
         state = self.simulation.state
         self.get_logger().info(
             f"simulating {self.config['ship.mesh']} on the {self.config['ocean.spectrum']} sea "
-            f"at {frame_rate:g} fps x {self.config['solver.substeps']} substeps, real-time "
-            f"factor {self.config['real_time_factor']:g}; start "
+            f"at {frame_rate:g} fps x {self.config['solver.substeps']} substeps, {pace}; start "
             f'{format_vector(state.position)} m.')
         self.get_logger().info(
             f'started in {time.perf_counter() - started:.1f} s (of which {warm_up:.1f} s for '
             'the first frame: the kernel compiled or loaded from its cache).')
+
+    def _activate(self) -> None:
+        """Pacing from the current frame, that frame published, the stepping timer started.
+
+        Following an external /clock, the frame waits for the first reading (its stamp).
+        """
+        self._restart_pacing()
+        if not self._pacer.follows_clock or self._pacer.clock_ns is not None:
+            self.publishing.frame(self.simulation.state, self.config, force=True)
+        self._timer = self.create_timer(self.stepper.period, self._on_timer,
+                                        clock=self._steady)
 
     def _warm_up(self) -> float:
         """Step one frame and undo it, so the kernel's compile (or cache load) is paid now.
@@ -155,6 +198,13 @@ class ShipSimNode(Node):
     def config(self) -> Config:
         """The values the simulation runs with (changed by accepted parameter sets)."""
         return self.parameter_bridge.config
+
+    def destroy_node(self) -> None:
+        """rclpy's ``destroy_node``, after closing the Rerun recording (``rerun_path``)."""
+        publishing = getattr(self, 'publishing', None)
+        if publishing is not None:
+            publishing.close()
+        super().destroy_node()
 
     # ---------------------------------------------------------------- parameters
     def _override_names(self, global_arguments: Optional[Sequence[str]],
@@ -184,9 +234,11 @@ class ShipSimNode(Node):
 
     def _apply_parameters(self, new_config: Config, changed: set[str]) -> None:
         self.simulation.apply_config(new_config)
-        if 'real_time_factor' in changed:
+        if 'real_time_factor' in changed and not self._pacer.follows_clock:
             self._pacer.real_time_factor = new_config['real_time_factor']
             self._pacer.restart(self._now(), self.simulation.state.frame)
+        if 'pid.enabled' in changed:
+            self._stopped_on_timeout = False  # whoever set it last decides
         if self.targets.replaced_by(changed):
             self._clear_topic_targets()  # the newer parameter target wins over a topic one
         self.instability = None  # a held, unstable run may continue with the new values
@@ -209,29 +261,66 @@ class ShipSimNode(Node):
 
     def _offer(self, offer: Callable[..., None], *fields: Any) -> None:
         try:
-            offer(*fields, self.config['frame_id'], self._now())
+            offer(*fields, self.config['frame_id'], self.simulation.state.time)
         except ShipSimError as error:
             self.statistics.rejected_targets += 1
             self.get_logger().warning(
                 f'{error} (ignored; {self.statistics.rejected_targets} rejected targets so far)',
                 throttle_duration_sec=WARN_PERIOD)
             return
-        if not self.config['pid.enabled']:
+        if self._stopped_on_timeout:  # pid.on_timeout 'stop' switched it off: a new target
+            self._stopped_on_timeout = False  # switches it back on
+            self.set_parameters([Parameter('pid.enabled', value=True)])
+        if not self.config['pid.enabled'] and self.vessel_topics is None:
             self.get_logger().warning('target received but pid.enabled is false: it has no '
                                       'effect until the PID is enabled.',
                                       throttle_duration_sec=WARN_PERIOD)
 
-    def _apply_targets(self, wall: float) -> None:
-        """Apply the latest topic target, or drop it after ``pid.target_timeout``."""
-        target = self.targets.take(self.config['pid.heading.enabled'])
+    def _apply_targets(self) -> None:
+        """Apply the latest topic target; ``pid.target_timeout`` s of sim time without one:
+        hold station where the ship is, or stop (``pid.on_timeout``), never the old targets."""
+        state = self.simulation.state
+        # the vessel holds a heading with its own station gains when pid.heading is off
+        heading = self.config['pid.heading.enabled'] or self.vessel_topics is not None
+        target = self.targets.take(heading, state, self.vessel_topics is not None)
         if target is not None:
+            if target.pop('clear', False):
+                self.simulation.clear_targets()
             self.simulation.set_target(**target)
+            if self.vessel_topics is not None:  # a new target replaces a cmd_vel
+                self.vessel_topics.board.received.pop('cmd_vel', None)
+                self.simulation.vessel.clear_velocity_target()
+        if self.vessel_topics is not None:
+            line = self.vessel_topics.expire(self.config['command_timeout'],
+                                             self.config['pid.on_timeout'])
+            if line:
+                self.get_logger().warning(line, throttle_duration_sec=WARN_PERIOD)
         timeout = self.config['pid.target_timeout']
-        if self.targets.expired(wall, timeout):
-            self._clear_topic_targets()
+        if self.targets.expired(state.time, timeout):
+            self.targets.clear()
+            action = self.config['pid.on_timeout']
+            self._on_timeout(action)
             self.get_logger().warning(
-                f'topic target not refreshed within pid.target_timeout = {timeout:g} s: back to '
-                'the parameter targets.', throttle_duration_sec=WARN_PERIOD)
+                f'topic target not refreshed within pid.target_timeout = {timeout:g} s of sim '
+                f"time (pid.on_timeout = '{action}'): "
+                + ('holding station where the ship is.' if action == 'hold' else
+                   'PID off until the next target.'), throttle_duration_sec=WARN_PERIOD)
+
+    def _on_timeout(self, action: str) -> None:
+        """``'hold'``: position/heading targets := the pose now, at rest; ``'stop'``: PID off
+        (actuators: every actuator to zero until the next target or command)."""
+        vessel = getattr(self.simulation, 'vessel', None)
+        if vessel is not None:
+            vessel.hold_station(self.simulation) if action == 'hold' else vessel.stop()
+        elif action == 'hold':
+            self.simulation.set_target(**hold_station_target(
+                self.simulation.state, self.config['pid.heading.enabled']))
+        elif self.config['pid.enabled']:
+            self.set_parameters([Parameter('pid.enabled', value=False)])
+            self._stopped_on_timeout = True
+
+    def _warn_command(self, line: str) -> None:
+        self.get_logger().warning(line, throttle_duration_sec=WARN_PERIOD)
 
     def _clear_topic_targets(self) -> None:
         """Back to the parameter targets (fixed or keyframed), keeping the motion."""
@@ -245,25 +334,41 @@ class ShipSimNode(Node):
     def _on_timer(self) -> None:
         wall = self._now()
         if not self.paused and self.instability is None:
-            self._apply_targets(wall)
+            self._apply_targets()
             tick = self.stepper.advance(self._pacer, wall)
             if tick.problem:
                 self._on_instability(tick.problem)
             elif tick.lag is not None:
-                self.get_logger().warning(
-                    f'cannot keep pace with real_time_factor {self._pacer.real_time_factor:g}: '
-                    f'one frame costs {1e3 * self.statistics.frame_cost:.1f} ms of compute, '
-                    f'{1e3 * self.stepper.period / self._pacer.real_time_factor:.1f} ms of wall '
-                    'time allowed; simulated time falls behind (achieved real-time factor '
-                    f'{tick.lag:.2f}).', throttle_duration_sec=WARN_PERIOD)
+                self.get_logger().warning(self._pacer.lag_sentence(
+                    self.statistics.frame_cost, self.stepper.period, tick.lag),
+                    throttle_duration_sec=WARN_PERIOD)
         if self._status.due(wall, self.config['status_period']):
             self.get_logger().info(self._status_report(self._status, wall).line)
         if self._diagnostics.due(wall, self.config['diagnostics_period']):
             report = self._status_report(self._diagnostics, wall)
             self.publishing.diagnostics(report, self.simulation.state.time)
+            if self.vessel_topics is not None:
+                self.vessel_topics.publish_diagnostics(stamp(self.simulation.state.time))
+
+    def _on_clock(self, msg: ClockMessage) -> None:
+        """A reading of the external /clock: anchor, hold or resume (ClockFollower)."""
+        event = self._pacer.observe(msg.clock.sec * 1_000_000_000 + msg.clock.nanosec,
+                                    self.simulation.state.frame)
+        if event is None:
+            return
+        # one call site per severity and throttle (rclpy's logger wants it)
+        if event.publish:              # the first reading (once): the frame has its stamp
+            self.get_logger().info(event.sentence)
+            self.publishing.frame(self.simulation.state, self.config, force=True)
+        elif event.level == 'warning':
+            self.get_logger().warning(event.sentence, throttle_duration_sec=WARN_PERIOD)
+        else:
+            self.get_logger().info(event.sentence, throttle_duration_sec=WARN_PERIOD)
 
     def _publish_stepped(self, state: Any, previous_time: float) -> None:
         self.publishing.frame(state, self.config, previous_time=previous_time)
+        if self.vessel_topics is not None:
+            self.vessel_topics.publish_state(stamp(state.time))
 
     def _step_one(self) -> bool:
         """Advance one frame and publish; False when the state became unusable."""
@@ -311,9 +416,11 @@ class ShipSimNode(Node):
         self.simulation.reset()
         self.instability = None
         self.targets.clear()
+        if self.vessel_topics is not None:
+            self.vessel_topics.board.clear()
         self.stepper.last_good = self.simulation.state
         self._status.sim_time = self._diagnostics.sim_time = self.simulation.state.time
-        self._restart_pacing()
+        self._pacer.restart(self._now(), self.simulation.state.frame, rewind=True)
         self.publishing.frame(self.simulation.state, self.config, force=True)
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response
@@ -346,7 +453,12 @@ class ShipSimNode(Node):
                                 '~/set_paused first.' if self.instability is None else
                                 f'cannot step an unstable simulation ({self.instability}).')
             return response
-        self._apply_targets(self._now())
+        refusal = self._pacer.step_refusal(self.simulation.state.frame)
+        if refusal:   # following an external /clock: never a stamp ahead of it
+            response.success = False
+            response.message = refusal
+            return response
+        self._apply_targets()
         response.success = self._step_one()
         state = self.simulation.state
         response.message = f'frame {state.frame}, t = {state.time:g} s.'
@@ -379,35 +491,40 @@ def _report_value(report: Any, key: str) -> Optional[Any]:
     return getattr(report, key, None)
 
 
-def main(args: Optional[list[str]] = None) -> int:
+def main(args: Optional[list[str]] = None, node_class: Optional[type] = None) -> int:
     """Console script ``ship_sim_node``: spin one node until SIGINT, SIGTERM or external shutdown.
+
+    ``node_class`` (default :class:`ShipSimNode`) is the node to run; the loop also ends when
+    the node says it is ``finished`` (a lifecycle node after its shutdown transition).
 
     rclpy's own signal handlers are off: :data:`~ship_sim.ros.stopping.STOP_SIGNALS` turns a
     stop at any moment (start-up, running, paused, a service call) into an orderly end --
     the spin loop returns, the node is destroyed, the context shut down -- and exit status 0.
     """
+    node_class = node_class or ShipSimNode
+    program = node_class.PROGRAM
     STOP_SIGNALS.install()
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except RuntimeError as error:  # rcl's RCLError: a malformed params file or --ros-args rule
         reason = str(error).replace('failed to initialize rcl: ', '').split(', at /')[0]
-        print(f"ship_sim_node: error: the ROS arguments were refused ({reason.rstrip('.')}).",
+        print(f"{program}: error: the ROS arguments were refused ({reason.rstrip('.')}).",
               file=sys.stderr)
         return 2
     node = None
     executor = None
     try:
         with STOP_SIGNALS.interruptible():  # building the ocean, hull and kernel takes seconds
-            node = ShipSimNode(global_arguments=args)
+            node = node_class(global_arguments=args)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok() and not STOP_SIGNALS.requested:
+        while rclpy.ok() and not STOP_SIGNALS.requested and not node.finished:
             executor.spin_once(timeout_sec=POLL_PERIOD)
     except ShipSimError as error:
-        print(f'ship_sim_node: error: {error}', file=sys.stderr)
+        print(f'{program}: error: {error}', file=sys.stderr)
         return 2
     except MemoryError:
-        print('ship_sim_node: error: out of memory; lower ocean.grid_size (or the mesh size) '
+        print(f'{program}: error: out of memory; lower ocean.grid_size (or the mesh size) '
               'and try again.', file=sys.stderr)
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):

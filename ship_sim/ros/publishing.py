@@ -12,7 +12,7 @@ from typing import Any, Mapping, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import (Point, PoseStamped, TransformStamped, Twist, TwistStamped,
+from geometry_msgs.msg import (PoseStamped, TransformStamped, Twist, TwistStamped,
                                WrenchStamped)
 from nav_msgs.msg import MapMetaData, Odometry
 from rclpy.node import Node
@@ -20,22 +20,35 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
 from visualization_msgs.msg import Marker
 
-from ship_sim.ros import telemetry
+from ship_sim.io.rerun_log import RerunLog
+from ship_sim.ros import frames, markers, telemetry
 from ship_sim.ros.interfaces import message_class, qos_profile
-from ship_sim.ros.pacing import due_topics
+from ship_sim.ros.pacing import crossed, due_topics
 from ship_sim.ros.status import ERROR, OK, StatusReport, WARN
 from ship_sim.ros.topics import PUBLISHED, SENSOR_TOPICS
 from ship_sim.sensors.suite import SensorSuite
 
 # Topics whose message package may be missing (a real ROS install has tf2_msgs; the
-# ros-jazzy-* wheels do not): without it the node skips the topic and says why.
-OPTIONAL_TOPICS = {'/tf': 'odom carries the same transform'}
+# ros-jazzy-* wheels do not unless tools/build_tf2_msgs.py built it): without it the node
+# skips the topic and says why.
+OPTIONAL_TOPICS = {'/tf': 'odom carries the same transform; in a venv, '
+                          'tools/build_tf2_msgs.py builds tf2_msgs',
+                   '/tf_static': 'docs/ros.md, "Frames and TF", gives the fixed transforms'}
+# Read-only switches: without them the topic has no publisher at all.
+_SWITCHES = ('publish_clock', 'publish_tf')
 _LEVELS = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN, ERROR: DiagnosticStatus.ERROR}
 
 
-def stamp(seconds: float) -> Time:
-    """``builtin_interfaces/Time`` of a simulation time (s)."""
-    nanoseconds = int(round(seconds * 1e9))
+class _SimulationTime:
+    stamp_offset_ns = 0
+
+
+_SIMULATION_TIME = _SimulationTime()
+
+
+def stamp(seconds: float, offset_ns: int = 0) -> Time:
+    """``builtin_interfaces/Time`` of a simulation time (s), plus ``offset_ns`` (integer ns)."""
+    nanoseconds = offset_ns + int(round(seconds * 1e9))
     return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
 
 
@@ -46,10 +59,18 @@ class Publishing:
         self._node = node
         self._simulation = simulation
         self._period = 1.0 / config['solver.frame_rate']   # read-only: fixed for the node
+        # where stamps lie: ``time_base.stamp_offset_ns`` + simulation time (0 unless the node
+        # follows an external /clock: ship_sim.ros.pacing.ClockFollower)
+        self.time_base: Any = _SIMULATION_TIME
         self._out: dict[str, Any] = {}
         self._hull_marker: Optional[Marker] = None
+        self._static: Optional[tuple] = None   # the fixed transforms last sent on /tf_static
+        self._grid_cache: Optional[tuple[float, Any]] = None   # (time, grid) of this frame
+        self._rerun = (RerunLog(config['rerun_path'], simulation,
+                                recording_name=node.get_fully_qualified_name())
+                       if config['rerun_path'] else None)        # a Rerun recording (.rrd)
         for topic in PUBLISHED:
-            if topic.name == '/clock' and not config['publish_clock']:
+            if topic.requires in _SWITCHES and not config[topic.requires]:
                 continue
             try:
                 message = message_class(topic.type)
@@ -74,31 +95,46 @@ class Publishing:
         """``/clock`` and the topics due at ``state`` (``force``: all that are enabled)."""
         now = state.time
         previous = now - self._period if previous_time is None else previous_time
-        header_stamp = stamp(now)
+        header_stamp = stamp(now, self.time_base.stamp_offset_ns)
         clock = self._out.get('/clock')
         if clock is not None:
             clock.publish(Clock(clock=header_stamp))
         due = due_topics(previous, now, config, force)
         if due.state:
             self.state(state, header_stamp, config)
+        self.static_frames(header_stamp, config)
         if due.wave_height:
             self.wave_height(now, header_stamp, config)
         if due.hull:
             self.hull(header_stamp, config)
+        sea_rate = config['sea_view.rate']
+        if sea_rate > 0.0 and (force or crossed(previous, now, sea_rate)):
+            self.sea(state, header_stamp, config)
         if self._sensors is not None:
             self.sensors(state, header_stamp, config)
+        if self._rerun is not None:
+            self._rerun.frame(state)
 
     def state(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
-        """pose, twist and twist_stamped (body frame), odom, wrench and /tf of ``state``."""
-        frame_id, child = config['frame_id'], config['child_frame_id']
+        """pose, twist and twist_stamped, odom, wrench and /tf of ``state`` (REP 105).
+
+        Pose, odometry and /tf are those of ``base_link`` (the mesh origin) in ``odom``; the
+        twists are ``base_link``'s in its own axes; the wrench (torque about the centre of
+        mass) is in ``center_of_mass`` (:mod:`ship_sim.ros.frames`).
+        """
+        names = frames.frame_names(config)
+        frame_id, child = names.odom, names.base_link
+        center_of_mass = self._simulation.hull.center_of_mass
+        origin, orientation = frames.base_link_pose(state.position, state.orientation,
+                                                    center_of_mass)
         pose = PoseStamped()
         pose.header.stamp = header_stamp
         pose.header.frame_id = frame_id
-        _fill_pose(pose.pose, state.position, state.orientation)
+        _fill_pose(pose.pose, origin, orientation)
         self._out['pose'].publish(pose)
 
-        body_v, body_w = telemetry.body_twist(state.orientation, state.velocity,
-                                              state.angular_velocity)
+        body_v, body_w = frames.base_link_twist(state.orientation, state.velocity,
+                                                state.angular_velocity, center_of_mass)
         twist = Twist()
         _fill_vector(twist.linear, body_v)
         _fill_vector(twist.angular, body_w)
@@ -119,9 +155,12 @@ class Publishing:
         self._out['odom'].publish(odom)
 
         wrench = WrenchStamped()
-        wrench.header = pose.header
-        _fill_vector(wrench.wrench.force, state.force)
-        _fill_vector(wrench.wrench.torque, state.torque)
+        wrench.header.stamp = header_stamp
+        wrench.header.frame_id = names.center_of_mass
+        force, torque = frames.center_of_mass_wrench(state.orientation, state.force,
+                                                     state.torque)
+        _fill_vector(wrench.wrench.force, force)
+        _fill_vector(wrench.wrench.torque, torque)
         self._out['wrench'].publish(wrench)
 
         tf = self._out.get('/tf')
@@ -129,9 +168,29 @@ class Publishing:
             transform = TransformStamped()
             transform.header = pose.header
             transform.child_frame_id = child
-            _fill_vector(transform.transform.translation, state.position)
-            _fill_quaternion(transform.transform.rotation, state.orientation)
+            _fill_vector(transform.transform.translation, origin)
+            _fill_quaternion(transform.transform.rotation, orientation)
             tf.publish(tf.msg_type(transforms=[transform]))
+
+    def static_frames(self, header_stamp: Time, config: Mapping[str, Any]) -> None:
+        """The latched ``/tf_static`` (base_link -> center_of_mass and the sensor mounts),
+        sent first and again whenever it changes (a repainted mass, a renamed frame)."""
+        tf_static = self._out.get('/tf_static')
+        if tf_static is None:
+            return
+        fixed = frames.static_transforms(config, self._simulation.hull.center_of_mass)
+        if fixed == self._static:
+            return
+        transforms = []
+        for entry in fixed:
+            transform = TransformStamped(child_frame_id=entry.child)
+            transform.header.stamp = header_stamp
+            transform.header.frame_id = entry.parent
+            _fill_vector(transform.transform.translation, entry.translation)
+            transform.transform.rotation.w = 1.0
+            transforms.append(transform)
+        tf_static.publish(tf_static.msg_type(transforms=transforms))
+        self._static = fixed
 
     def wave_info(self) -> None:
         """The latched ``wave_height/info``: where the grid lies in the world."""
@@ -139,14 +198,14 @@ class Publishing:
         geometry = telemetry.grid_geometry(ocean.grid_size, ocean.patch_size, ocean.sea_level)
         info = MapMetaData(resolution=geometry.resolution, width=geometry.width,
                            height=geometry.height)
-        info.map_load_time = stamp(self._simulation.state.time)
+        info.map_load_time = stamp(self._simulation.state.time, self.time_base.stamp_offset_ns)
         _fill_vector(info.origin.position, geometry.origin)
         info.origin.orientation.w = 1.0
         self._out['wave_height/info'].publish(info)
 
     def wave_height(self, now: float, header_stamp: Time, config: Mapping[str, Any]) -> None:
         """The ``32FC1`` height grid at simulation time ``now``."""
-        image = telemetry.grid_image(self._simulation.wave_height_grid(now))
+        image = telemetry.grid_image(self._grid(now))
         msg = Image(height=image.height, width=image.width, encoding=image.encoding,
                     is_bigendian=image.is_bigendian, step=image.step)
         msg.header.stamp = header_stamp
@@ -154,30 +213,31 @@ class Publishing:
         msg.data = image.data  # bytes: no per-element Python list
         self._out['wave_height'].publish(msg)
 
-    def hull(self, header_stamp: Time, config: Mapping[str, Any]) -> None:
-        """The render mesh as a TRIANGLE_LIST in the body frame, placed by ``marker.pose``.
+    def _grid(self, now: float) -> Any:
+        """The height grid at ``now``, computed once per frame for wave_height and sea."""
+        if self._grid_cache is None or self._grid_cache[0] != now:
+            self._grid_cache = (now, self._simulation.wave_height_grid(now))
+        return self._grid_cache[1]
 
-        The points (model frame relative to the centre of mass) never change, so the message
-        is built once and only its stamp and pose are updated: the world vertices are
-        ``pose * points`` = :meth:`Simulation.render_vertices` (thesis 2.6).
+    def hull(self, header_stamp: Time, config: Mapping[str, Any]) -> None:
+        """The latched, frame-locked hull marker in ``child_frame_id`` (:mod:`.markers`).
+
+        Its points (mesh coordinates) never change, so the message is built once (again when
+        ``child_frame_id`` changes) and only its stamp is updated; RViz places it by ``/tf``.
         """
         marker = self._hull_marker
-        if marker is None:
-            hull = self._simulation.hull
-            body = telemetry.hull_triangles(
-                hull.render_vertices - hull.center_of_mass, hull.render_faces)
-            marker = Marker(ns=self._node.get_name(), id=0, type=Marker.TRIANGLE_LIST,
-                            action=Marker.ADD)
-            marker.scale.x = marker.scale.y = marker.scale.z = 1.0
-            marker.color.r, marker.color.g, marker.color.b, marker.color.a = \
-                telemetry.HULL_COLOR
-            marker.points = [Point(x=x, y=y, z=z) for x, y, z in body.tolist()]
+        if marker is None or marker.header.frame_id != config['child_frame_id']:
+            marker = markers.hull_marker(self._simulation.hull, config, self._node.get_name())
             self._hull_marker = marker
-        state = self._simulation.state
         marker.header.stamp = header_stamp
-        marker.header.frame_id = config['frame_id']
-        _fill_pose(marker.pose, state.position, state.orientation)
         self._out['hull'].publish(marker)
+
+    def sea(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
+        """The ``sea`` marker: the sea around the ship at ``state``, in ``frame_id``."""
+        marker = markers.sea_marker(self._grid(state.time), self._simulation.ocean,
+                                    state.position, config, self._node.get_name())
+        marker.header.stamp = header_stamp
+        self._out['sea'].publish(marker)
 
     def sensors(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
         """``imu``, ``gps/fix`` and ``gps/vel`` when due (:mod:`ship_sim.sensors.suite`), stamped
@@ -214,6 +274,12 @@ class Publishing:
             vel.twist.covariance = sample.velocity_covariance
             vel_out.publish(vel)
 
+    def close(self) -> None:
+        """Close the Rerun recording, if any (the node's ``destroy_node``)."""
+        if self._rerun is not None:
+            self._rerun.close()
+            self._rerun = None
+
     def diagnostics(self, report: StatusReport, sim_time: float) -> None:
         """``/diagnostics``: one status ``<node>: simulation`` carrying ``report``."""
         name = self._node.get_fully_qualified_name()
@@ -221,7 +287,7 @@ class Publishing:
                                   hardware_id=name, message=report.message)
         status.values = [KeyValue(key=key, value=value) for key, value in report.values.items()]
         array = DiagnosticArray(status=[status])
-        array.header.stamp = stamp(sim_time)
+        array.header.stamp = stamp(sim_time, self.time_base.stamp_offset_ns)
         self._out['/diagnostics'].publish(array)
 
 

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
 from ship_sim.errors import InstabilityError
-from ship_sim.ros.pacing import MAX_LAG_FRAMES, Pacer, STEP_BUDGET
+from ship_sim.ros.pacing import ClockFollower, Pacer, STEP_BUDGET
 from ship_sim.ros.status import Statistics
 
 STATE_FIELDS = ('position', 'orientation', 'velocity', 'angular_velocity', 'force', 'torque')
@@ -77,11 +77,12 @@ class Stepper:
         self.statistics.add_publish(time.perf_counter() - started)
         return None
 
-    def advance(self, pacer: Pacer, wall: float) -> Tick:
+    def advance(self, pacer: Union[Pacer, ClockFollower], wall: float) -> Tick:
         """Step the frames ``pacer`` says are due, for at most STEP_BUDGET of a period.
 
-        More than MAX_LAG_FRAMES behind afterwards: the schedule restarts from now (simulated
-        time falls behind, it never jumps), a lag event is counted and reported.
+        More than ``pacer.max_lag_frames`` behind afterwards (MAX_LAG_FRAMES on wall time, one
+        second of clock time when following a clock): the schedule restarts from now
+        (simulated time falls behind, it never jumps), a lag event is counted and reported.
         """
         simulation = self.simulation
         due = pacer.due(wall, simulation.state.frame)
@@ -96,10 +97,10 @@ class Stepper:
             stepped += 1
             if time.perf_counter() >= budget_end:
                 break
-        if pacer.real_time_factor == 0.0:
+        if not pacer.paced:
             return Tick()
         behind = pacer.due(self._now(), simulation.state.frame)
-        if behind <= MAX_LAG_FRAMES:
+        if behind <= pacer.max_lag_frames:
             return Tick()
         self.statistics.lag_events += 1
         # measured over the schedule that just failed (the status line's figure may be

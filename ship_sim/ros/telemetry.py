@@ -7,8 +7,9 @@ same numbers:
 * :func:`body_twist` -- the twist in the body frame (``child_frame_id``, REP 105);
 * :data:`ODOM_POSE_COVARIANCE` / :data:`ODOM_TWIST_COVARIANCE` -- what a ground-truth
   simulator reports as uncertainty;
-* :func:`grid_image` / :func:`grid_geometry` -- the wave-height grid as ``32FC1`` bytes and
-  the ``nav_msgs/MapMetaData`` numbers that anchor it in the world frame;
+* :func:`grid_image` / :func:`grid_geometry` -- the wave-height grid as a north-up ``32FC1``
+  image (row 0 = the northern edge) and the ``nav_msgs/MapMetaData`` numbers that anchor it
+  in the world frame;
 * :func:`hull_triangles` / :data:`HULL_COLOR` -- the render mesh as a ``Marker.TRIANGLE_LIST``
   point list, and its colour;
 * :func:`check_pose_target` / :func:`check_velocity_target` -- validation of incoming targets
@@ -79,8 +80,8 @@ def draft(world_vertices: np.ndarray, sea_level: float) -> float:
 class GridImage:
     """Fields of a ``sensor_msgs/Image`` (``32FC1``) holding a height grid."""
 
-    height: int          # rows = y index i
-    width: int           # columns = x index j
+    height: int          # rows: image row r = grid row (y index) i = N - 1 - r
+    width: int           # columns: image column = grid column (x index) j
     encoding: str
     is_bigendian: int
     step: int            # bytes per row
@@ -88,14 +89,17 @@ class GridImage:
 
 
 def grid_image(grid: np.ndarray) -> GridImage:
-    """Encode an (N, N) height grid (m) as ``32FC1`` image fields (row i = y, column j = x).
+    """Encode an (N, N) height grid (m; row i = y, column j = x) as a north-up ``32FC1`` image.
 
-    Row-major float32 in the machine's byte order (``is_bigendian`` says which), ready to assign
-    to ``Image.data`` without building a Python list.
+    An image's row 0 is its top (``sensor_msgs/Image``, every image viewer), so north (+y) is
+    up when row r holds grid row N - 1 - r: image pixel (r, j) is world x = j L/N,
+    y = (N - 1 - r) L/N, east to the right.  Row-major float32 in the machine's byte order
+    (``is_bigendian`` says which), ready to assign to ``Image.data`` without a Python list.
     """
-    values = np.ascontiguousarray(grid, dtype=np.float32)
+    values = np.asarray(grid, dtype=np.float32)
     if values.ndim != 2:
         raise ValueError(f'a height grid must be 2-D, got shape {values.shape}')
+    values = np.ascontiguousarray(values[::-1])   # north-up: the last grid row on top
     rows, columns = values.shape
     return GridImage(height=rows, width=columns, encoding='32FC1',
                      is_bigendian=int(sys.byteorder == 'big'), step=4 * columns,
@@ -104,10 +108,11 @@ def grid_image(grid: np.ndarray) -> GridImage:
 
 def decode_grid_image(height: int, width: int, step: int, is_bigendian: int,
                       data: bytes) -> np.ndarray:
-    """Inverse of :func:`grid_image`: the (height, width) float32 grid of a ``32FC1`` image."""
+    """Inverse of :func:`grid_image`: the (height, width) float32 grid (row i = y index) of a
+    north-up ``32FC1`` image."""
     dtype = np.dtype('>f4' if is_bigendian else '<f4')
     rows = np.frombuffer(bytes(data), dtype=np.uint8).reshape(height, step)
-    return rows[:, :4 * width].copy().view(dtype).reshape(height, width)
+    return rows[::-1, :4 * width].copy().view(dtype).reshape(height, width)
 
 
 @dataclass(frozen=True)
@@ -117,7 +122,9 @@ class GridGeometry:
     resolution: float    # m per cell, L / N
     width: int           # cells along x (N)
     height: int          # cells along y (N)
-    origin: tuple[float, float, float]  # world position of cell (0, 0): (0, 0, sea_level)
+    # world position of grid node (0, 0), the south-west corner (the image's bottom-left
+    # pixel, row N - 1, column 0): (0, 0, sea_level)
+    origin: tuple[float, float, float]
 
 
 def grid_geometry(grid_size: int, patch_size: float, sea_level: float) -> GridGeometry:

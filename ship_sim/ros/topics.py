@@ -42,6 +42,9 @@ STATE = Qos(depth=10)
 LATCHED = Qos(depth=1, transient_local=True)
 TARGET = Qos(depth=10, reliable=False)
 TF = Qos(depth=100)
+# An external /clock the node follows (use_sim_time, publish_clock false): best effort, the
+# latest reading only, as rclpy's own time source subscribes.
+CLOCK_IN = Qos(depth=1, reliable=False)
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,14 @@ PUBLISHED: tuple[Topic, ...] = (
           requires='wave_height_rate'),
     Topic('hull', 'visualization_msgs/msg/Marker', LATCHED, rate='hull_rate',
           requires='hull_rate'),
-    Topic('/tf', 'tf2_msgs/msg/TFMessage', TF, rate='publish_rate'),
+    # the sea around the ship for RViz/Foxglove (ship_sim/ros/markers.py); bags carry the
+    # whole grid (wave_height) instead, and `ship-sim run --rerun` the same sea mesh
+    Topic('sea', 'visualization_msgs/msg/Marker', STATE, rate='sea_view.rate',
+          requires='sea_view.rate', recorded=False),
+    # REP 105 transforms (ship_sim/ros/frames.py): odom -> base_link at the pose rate, and
+    # base_link -> center_of_mass / imu_link / gps_link latched (re-sent when they change)
+    Topic('/tf', 'tf2_msgs/msg/TFMessage', TF, rate='publish_rate', requires='publish_tf'),
+    Topic('/tf_static', 'tf2_msgs/msg/TFMessage', LATCHED, requires='publish_tf'),
     Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', STATE,
           rate='diagnostics_period',
           recorded=False),
@@ -99,6 +109,21 @@ SUBSCRIBED: tuple[Topic, ...] = (
     Topic('target_velocity_stamped', 'geometry_msgs/msg/TwistStamped', TARGET),
 )
 
+# The vessel's topics (ship_sim/ros/commands.py): only in control.mode actuators.  The
+# per-actuator topics exist once per actuator of that kind (<name> its name); cmd_vel is plain
+# geometry_msgs/Twist with cmd_vel_stamped false.  /diagnostics gains a status '<node>:
+# actuators'.  Commands are best effort like the targets (they accept either publisher).
+VESSEL_TOPICS: tuple[Topic, ...] = (
+    Topic('cmd_vel', 'geometry_msgs/msg/TwistStamped', TARGET, recorded=False),
+    Topic('thrusters/<name>/thrust', 'std_msgs/msg/Float64', TARGET, recorded=False),
+    Topic('thrusters/<name>/angle', 'std_msgs/msg/Float64', TARGET, recorded=False),
+    Topic('rudders/<name>/angle', 'std_msgs/msg/Float64', TARGET, recorded=False),
+    Topic('actuators/state', 'sensor_msgs/msg/JointState', STATE, recorded=False),
+    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', STATE,
+          rate='diagnostics_period', recorded=False),
+)
+
 PUBLISHED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in PUBLISHED}
+VESSEL_TOPICS_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in VESSEL_TOPICS}
 SUBSCRIBED_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in SUBSCRIBED}
 SENSOR_TOPICS_BY_NAME: dict[str, Topic] = {topic.name: topic for topic in SENSOR_TOPICS}

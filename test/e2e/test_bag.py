@@ -31,6 +31,7 @@ EXPECTED = {
     '/wave_height/info': 'nav_msgs/msg/MapMetaData',
     '/hull': 'visualization_msgs/msg/Marker',
     '/tf': 'tf2_msgs/msg/TFMessage',
+    '/tf_static': 'tf2_msgs/msg/TFMessage',
 }
 
 
@@ -102,26 +103,34 @@ def test_message_numbers_match_the_trajectory(run_dir):
         assert np.allclose([twist.angular.x, twist.angular.y, twist.angular.z],
                            body.apply(trajectory.angular_velocity[k]), atol=1e-9)
         odom = messages['/odom'][k][1]
-        assert odom.header.frame_id == 'world' and odom.child_frame_id == 'base_link'
+        assert odom.header.frame_id == 'odom' and odom.child_frame_id == 'base_link'
         assert odom.twist.twist.linear.x == pytest.approx(twist.linear.x)
-        wrench = messages['/wrench'][k][1].wrench
-        assert wrench.force.z == pytest.approx(trajectory.force[k, 2], rel=1e-12)
-    # the wave grids: the same seeded ocean rebuilt here (row i = y, column j = x)
+        wrench = messages['/wrench'][k][1]      # in center_of_mass axes (REP 105 body axes)
+        assert wrench.header.frame_id == 'center_of_mass'
+        force = wrench.wrench.force
+        world_force = Rotation.from_quat(trajectory.orientation[k]).apply(
+            [force.x, force.y, force.z])
+        assert np.allclose(world_force, trajectory.force[k], rtol=1e-12,
+                           atol=1e-12 * np.abs(trajectory.force[k]).max())
+    # the wave grids: the same seeded ocean rebuilt here (north-up: row 0 = the largest y,
+    # column j = x)
     from ship_sim.ocean.surface import OceanSurface
     ocean = OceanSurface(config)
     for log_time, image, _ in messages['/wave_height'][::3]:
         assert image.encoding == '32FC1' and image.height == image.width == 32
         grid = np.frombuffer(image.data.tobytes(), dtype='<f4' if not image.is_bigendian
-                             else '>f4').reshape(32, 32)
+                             else '>f4').reshape(32, 32)[::-1]
         truth = ocean.height_grid(log_time * 1e-9) + ocean.sea_level
         assert np.allclose(grid, truth, atol=1e-5)
     info = messages['/wave_height/info'][0][1]
     assert info.resolution == pytest.approx(400.0 / 32)
     assert info.width == info.height == 32
-    # the hull marker: body-frame points placed by the ship's pose
+    # the hull marker: mesh coordinates in base_link, frame-locked, placed by /tf
     marker = messages['/hull'][1][1]
     assert marker.type == 11 and len(marker.points) % 3 == 0
-    assert marker.pose.position.z == pytest.approx(trajectory.position[10, 2], abs=1e-12)
+    assert marker.header.frame_id == 'base_link' and marker.frame_locked
+    assert (marker.pose.position.x, marker.pose.position.z, marker.pose.orientation.w) == \
+        (0.0, 0.0, 1.0)
 
 
 def test_mcap_ros2_decoder_reads_the_same_bag(run_dir):
@@ -174,7 +183,7 @@ def test_metadata_is_rosbag2_version_9_mcap_with_offered_qos(run_dir):
     for name, topic in topics.items():
         profiles = topic['topic_metadata']['offered_qos_profiles']
         assert len(profiles) == 1 and profiles[0]['reliability'] == 'reliable'
-        latched = name in ('/wave_height/info', '/hull')
+        latched = name in ('/wave_height/info', '/hull', '/tf_static')
         assert profiles[0]['durability'] == ('transient_local' if latched else 'volatile')
         assert topic['topic_metadata']['type_description_hash'].startswith('RIHS01_')
 

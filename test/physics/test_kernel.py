@@ -182,7 +182,8 @@ def test_rotation_stays_orthonormal_over_1e5_steps(rotation):
 def test_frame_reports_evaluations_and_end_state_force():
     """out[] holds the load of the end state: equal to a fresh evaluation at that pose."""
     sim = _posed('builtin:torus', (0.0, 0.0, 0.3), (0.1, 0.0, 0.0),
-                 {'solver.substeps': 4})
+                 {'solver.substeps': 4, 'hydrostatics.method': 'centroid',
+                  'ocean.precision': 'float64'})   # the reference's method and exact grids
     state = sim.step(3)
     eta, rate = sim.ocean.height_and_rate(state.time)
     ref = hull_hydrostatics(sim.hull, state.position, state.orientation,
@@ -240,7 +241,8 @@ def test_second_start_loads_the_compiled_frame_from_the_cache():
 def test_the_cache_is_keyed_to_every_file_the_kernel_inlines(tmp_path):
     """An edit of any file the kernel is built of recompiles it (numba alone would only look
     at each function's own file and keep running stale inlined code)."""
-    modules = (kernel.forces, kernel.frame, kernel.rigid, kernel.terms, kernel.window)
+    modules = (kernel.forces, kernel.frame, kernel.radiation, kernel.rigid, kernel.terms,
+               kernel.vessel, kernel.window)
     expected = kernel.caching.sources_digest(
         [m.__file__ for m in modules] + [kernel.caching.__file__, kernel.layout.__file__,
                                          kernel.control.__file__, rotation.__file__,

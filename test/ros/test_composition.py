@@ -99,7 +99,7 @@ def test_two_ships_and_a_client_in_one_executor(ros_context, tmp_path):
 
         # Steer ship1 only: it goes 10 m north, ship2 stays put.
         target = PoseStamped()
-        target.header.frame_id = 'world'
+        target.header.frame_id = 'odom'
         target.pose.position.x, target.pose.position.y = -20.0, 10.0
         target.pose.orientation.w = 1.0
 

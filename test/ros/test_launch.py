@@ -69,7 +69,7 @@ def test_launch_file_starts_a_namespaced_node(ros_domain, ros_context):
         while not poses and time.monotonic() < end and process.poll() is None:
             executor.spin_once(timeout_sec=0.1)
         assert poses, 'no pose on /launched/pose'
-        assert poses[-1].header.frame_id == 'world'
+        assert poses[-1].header.frame_id == 'odom'
     finally:
         executor.remove_node(client)
         client.destroy_node()

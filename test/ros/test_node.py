@@ -239,8 +239,8 @@ def test_the_node_offers_exactly_the_topic_table(rig):
     factory, executor, client = rig
     node = factory()
     expected = {('/' + t.name.lstrip('/'), t.type) for t in PUBLISHED}
-    if importlib.util.find_spec('tf2_msgs') is None:   # the ros-jazzy-* wheels have none
-        expected.discard(('/tf', 'tf2_msgs/msg/TFMessage'))
+    if importlib.util.find_spec('tf2_msgs') is None:   # tools/build_tf2_msgs.py did not run
+        expected -= {('/tf', 'tf2_msgs/msg/TFMessage'), ('/tf_static', 'tf2_msgs/msg/TFMessage')}
     assert spin_until(executor, lambda: expected <= _graph_topics(node, 'publisher'), 30.0)
     published = _graph_topics(node, 'publisher') - {
         ('/parameter_events', 'rcl_interfaces/msg/ParameterEvent'),
@@ -282,7 +282,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
     assert (info.width, info.height) == (64, 64)
     assert info.resolution == pytest.approx(400.0 / 64)
     assert (info.origin.position.x, info.origin.position.y) == (0.0, 0.0)
-    assert grid.encoding == '32FC1' and grid.header.frame_id == 'world'
+    assert grid.encoding == '32FC1' and grid.header.frame_id == 'odom'
     heights = telemetry.decode_grid_image(grid.height, grid.width, grid.step, grid.is_bigendian,
                                           grid.data)
     t = seconds(grid.header.stamp)
@@ -292,7 +292,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
         expected = float(ocean.sample(np.array([x]), np.array([y]), t)[0])
         assert heights[i, j] == pytest.approx(expected, abs=1e-5)
     assert np.std(heights) > 0.01  # a real sea, not zeros
-    assert got['pose'].header.frame_id == 'world'
+    assert got['pose'].header.frame_id == 'odom'
 
     # The hull marker: body-frame triangles placed by its pose = the render mesh in the world.
     spin_until(executor, lambda: got['hull'].header.stamp.sec >= 1, 240.0)
@@ -320,7 +320,7 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
     assert spin_until(executor, lambda: pose_pub.get_subscription_count() > 0, 240.0)
 
-    def send(x, y, z, quaternion=(0.0, 0.0, 0.0, 1.0), frame='world'):
+    def send(x, y, z, quaternion=(0.0, 0.0, 0.0, 1.0), frame='odom'):
         msg = PoseStamped()
         msg.header.frame_id = frame
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = x, y, z
@@ -363,7 +363,7 @@ def test_target_yaw_steers_the_heading(rig):
                                       'pid.heading.kd': 4.0}))
     pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
     msg = PoseStamped()
-    msg.header.frame_id = 'world'
+    msg.header.frame_id = 'odom'
     (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
      msg.pose.orientation.w) = rotation.quaternion_from_yaw(math.pi / 2)
 
@@ -398,7 +398,7 @@ def test_velocity_target_and_timeout(rig):
     stamped.twist.linear.x = -1.0
     assert spin_until(executor, lambda: (stamped_pub.publish(stamped),
                                          node.statistics.rejected_targets > 0)[1], 240.0)
-    stamped.header.frame_id = 'world'
+    stamped.header.frame_id = 'odom'
 
     def moving_west():
         stamped_pub.publish(stamped)

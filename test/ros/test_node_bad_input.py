@@ -131,7 +131,7 @@ def _ros(config, spec):
 def _accepted(check, *args) -> bool:
     """Whether the validation of ship_sim.ros.telemetry accepts a target."""
     try:
-        check(*args, 'world')
+        check(*args, 'odom')
     except telemetry.TargetRejected as error:
         assert str(error).endswith('.') and '\n' not in str(error)
         return False
@@ -142,7 +142,7 @@ def _accepted(check, *args) -> bool:
 FIELD = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=64),
                   st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -1e300, 0.0, 1.0,
                                    0.5, 1e6, 1e6 + 1.0]))
-FRAMES = st.one_of(st.sampled_from(['', 'world', 'map', 'World', 'base_link', 'world ']),
+FRAMES = st.one_of(st.sampled_from(['', 'odom', 'world', 'map', 'Odom', 'base_link', 'odom ']),
                    st.text(max_size=12))
 UNIT = st.sampled_from([(0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0, 0.0), (0.5, 0.5, 0.5, 0.5),
                         (0.0, 0.0, 0.7071067811865476, 0.7071067811865476),

@@ -146,7 +146,7 @@ def test_console_script_over_dds(node_process, ros_context):
         # --- what arrives --------------------------------------------------------------------
         pose, odom, grid, info = latest['pose'], latest['odom'], latest['wave_height'], \
             latest['info']
-        assert pose.header.frame_id == 'world' and odom.header.frame_id == 'world'
+        assert pose.header.frame_id == 'odom' and odom.header.frame_id == 'odom'
         assert odom.child_frame_id == 'base_link'
         assert (grid.width, grid.height, grid.encoding) == (64, 64, '32FC1')
         assert len(grid.data) == 64 * 64 * 4 and (info.width, info.height) == (64, 64)
@@ -172,7 +172,7 @@ def test_console_script_over_dds(node_process, ros_context):
         start = latest['pose'].pose.position
         goal = np.array([start.x + 10.0, start.y, start.z])
         target = PoseStamped()
-        target.header.frame_id = 'world'
+        target.header.frame_id = 'odom'
         target.pose.position.x, target.pose.position.y, target.pose.position.z = goal
         target.pose.orientation.w = 1.0
 

@@ -17,6 +17,7 @@ import math
 import pathlib
 import subprocess
 import sys
+import types
 import warnings
 
 from hypothesis import given, HealthCheck, settings, strategies as st
@@ -306,16 +307,19 @@ def test_target_messages_refused_exactly_when_invalid():
         ok = _expected_pose_ok(list(position), list(quaternion), frame)
         arbiter.clear()
         try:
-            arbiter.offer_pose(position, quaternion, frame, 'world', wall=1.0)
+            arbiter.offer_pose(position, quaternion, frame, 'world', sim_time=1.0)
         except telemetry.TargetRejected as error:
             assert not ok, (position, quaternion, frame, error)
             assert str(error).endswith('.') and '\n' not in str(error)
             assert arbiter.pending is None and not arbiter.active     # nothing changed
         else:
             assert ok, (position, quaternion, frame)
-            target = arbiter.take(heading_enabled=True)
+            target = arbiter.take(heading_enabled=True, state=None)
             assert np.all(np.isfinite(target['position'])) and math.isfinite(target['yaw'])
     check()
+
+
+HERE = types.SimpleNamespace(position=(1.0, 2.0, 0.0))   # the ship now, for 'hold here'
 
 
 def test_velocity_targets_refused_exactly_when_invalid():
@@ -330,14 +334,14 @@ def test_velocity_targets_refused_exactly_when_invalid():
               and math.hypot(*linear) <= telemetry.MAX_TARGET_SPEED)
         arbiter.clear()
         try:
-            arbiter.offer_velocity(linear, angular, frame, 'world', wall=1.0)
+            arbiter.offer_velocity(linear, angular, frame, 'world', sim_time=1.0)
         except telemetry.TargetRejected as error:
             assert not ok, (linear, angular, frame, error)
             assert str(error).endswith('.') and '\n' not in str(error)
             assert arbiter.pending is None and not arbiter.active
         else:
             assert ok, (linear, angular, frame)
-            assert np.all(np.isfinite(arbiter.take(heading_enabled=False)['velocity']))
+            assert np.all(np.isfinite(arbiter.take(heading_enabled=False, state=HERE)['velocity']))
     check()
 
 

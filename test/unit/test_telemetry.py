@@ -86,7 +86,7 @@ def test_odometry_covariance_is_a_tiny_positive_definite_diagonal():
         assert matrix.max() <= 1e-6
 
 
-def test_grid_image_layout_rows_are_y_columns_are_x():
+def test_grid_image_layout_is_north_up_rows_are_y_columns_are_x():
     n, patch = 8, 40.0
     x = np.arange(n) * patch / n
     y = np.arange(n) * patch / n
@@ -96,8 +96,8 @@ def test_grid_image_layout_rows_are_y_columns_are_x():
     # Decode independently: row-major float32 in the stated byte order.
     dtype = '>f4' if image.is_bigendian else '<f4'
     raw = np.frombuffer(image.data, dtype=dtype).reshape(n, n)
-    i, j = 5, 2  # cell (i, j) at x = j L/N = 10 m, y = i L/N = 25 m
-    assert raw[i, j] == pytest.approx(0.01 * 10.0 + 25.0, rel=1e-6)
+    i, j = 5, 2  # cell (i, j) at x = j L/N = 10 m, y = i L/N = 25 m; row 0 is the north edge
+    assert raw[n - 1 - i, j] == pytest.approx(0.01 * 10.0 + 25.0, rel=1e-6)
     np.testing.assert_allclose(
         telemetry.decode_grid_image(image.height, image.width, image.step, image.is_bigendian,
                                     image.data), grid, rtol=1e-6)
@@ -202,22 +202,27 @@ def test_publishing_instants_are_the_multiples_of_one_over_the_rate():
 # ------------------------------------------------------------------------------ targets
 def test_a_topic_target_waits_for_the_timer_and_times_out():
     arbiter = TargetArbiter()
-    assert arbiter.take(heading_enabled=True) is None and not arbiter.active
+    here = types.SimpleNamespace(position=(7.0, 8.0, 0.0))     # the ship now
+    assert arbiter.take(heading_enabled=True, state=here) is None and not arbiter.active
     arbiter.offer_pose([1.0, 2.0, 0.0], rotation.quaternion_from_yaw(0.5), 'world', 'world',
-                       wall=10.0)
-    arbiter.offer_velocity([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], None, 'world', wall=10.5)
-    target = arbiter.take(heading_enabled=True)
+                       sim_time=10.0)
+    target = arbiter.take(heading_enabled=True, state=here)
     np.testing.assert_array_equal(target['position'], [1.0, 2.0, 0.0])
-    np.testing.assert_array_equal(target['velocity'], [0.0, 1.0, 0.0])
+    np.testing.assert_array_equal(target['velocity'], [0.0, 0.0, 0.0])   # at rest there
     assert target['yaw'] == pytest.approx(0.5)
-    assert arbiter.take(heading_enabled=True) is None       # handed over once
-    assert arbiter.active                                   # but still overriding
-    arbiter.offer_pose([3.0, 0.0, 0.0], [0, 0, 0, 1], '', 'world', wall=11.0)
-    assert arbiter.take(heading_enabled=False)['yaw'] is None   # no heading PID: no yaw
+    assert arbiter.take(heading_enabled=True, state=here) is None   # handed over once
+    assert arbiter.active                                           # but still overriding
+    arbiter.offer_velocity([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], None, 'world', sim_time=10.5)
+    target = arbiter.take(heading_enabled=True, state=here)          # replaces, never adds
+    np.testing.assert_array_equal(target['position'], [7.0, 8.0, 0.0])
+    np.testing.assert_array_equal(target['velocity'], [0.0, 1.0, 0.0])
+    assert target['yaw'] is None
+    arbiter.offer_pose([3.0, 0.0, 0.0], [0, 0, 0, 1], '', 'world', sim_time=11.0)
+    assert arbiter.take(heading_enabled=False, state=here)['yaw'] is None   # no heading PID
     assert not arbiter.expired(11.4, timeout=0.5) and arbiter.expired(11.6, timeout=0.5)
     assert not arbiter.expired(1e9, timeout=0.0)            # 0 = never
     with pytest.raises(TargetRejected):
-        arbiter.offer_pose([math.nan, 0.0, 0.0], [0, 0, 0, 1], 'world', 'world', wall=12.0)
+        arbiter.offer_pose([math.nan, 0.0, 0.0], [0, 0, 0, 1], 'world', 'world', sim_time=12.0)
     assert arbiter.received_at == 11.0 and arbiter.pending is None  # a refusal changes nothing
     arbiter.clear()
     assert not arbiter.active and not arbiter.expired(1e9, timeout=0.5)
@@ -226,7 +231,7 @@ def test_a_topic_target_waits_for_the_timer_and_times_out():
 def test_a_target_parameter_replaces_an_active_topic_target():
     arbiter = TargetArbiter()
     assert not arbiter.replaced_by({'pid.target_position'})    # nothing to replace
-    arbiter.offer_velocity([1.0, 0.0, 0.0], [0, 0, 0], 'world', 'world', wall=0.0)
+    arbiter.offer_velocity([1.0, 0.0, 0.0], [0, 0, 0], 'world', 'world', sim_time=0.0)
     assert not arbiter.replaced_by({'density', 'pid.kp'})
     for name in ('pid.target_position', 'pid.target_velocity', 'pid.heading.target',
                  'pid.trajectory_times', 'pid.trajectory_positions'):
@@ -364,12 +369,13 @@ def test_parameter_names_of_ros_command_lines(tmp_path):
 # ------------------------------------------------------------------------------ topics
 def test_the_topic_table_is_the_readme_contract():
     names = [topic.name for topic in PUBLISHED]
-    assert len(set(names)) == len(names) == 11
+    assert len(set(names)) == len(names) == 13
     assert {t.name for t in SUBSCRIBED} == {'target_pose', 'target_velocity',
                                             'target_velocity_stamped'}
     assert all(t.type.count('/msg/') == 1 for t in PUBLISHED + SUBSCRIBED)
     assert all(not t.qos.reliable and t.qos.depth == 10 for t in SUBSCRIBED)
-    assert {t.name for t in PUBLISHED if t.qos.transient_local} == {'wave_height/info', 'hull'}
+    assert {t.name for t in PUBLISHED if t.qos.transient_local} == {
+        'wave_height/info', 'hull', '/tf_static'}
     assert PUBLISHED_BY_NAME['pose'].qos.describe() == 'reliable, volatile, 10'
     assert PUBLISHED_BY_NAME['/tf'].qos.describe() == 'reliable, volatile, 100'
     assert PUBLISHED_BY_NAME['hull'].qos.describe() == 'reliable, transient local, 1'

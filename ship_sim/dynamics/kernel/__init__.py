@@ -10,7 +10,11 @@ One module per concern:
   (thesis 2.19, waterline clipping), :func:`hydrostatic_world`;
 - :mod:`~ship_sim.dynamics.kernel.window`: the ocean window under the hull and the surface
   height there (the sampler itself is :mod:`ship_sim.ocean.sampler`);
-- :mod:`~ship_sim.dynamics.kernel.terms`: PID, heading controller and damping terms.
+- :mod:`~ship_sim.dynamics.kernel.terms`: PID, heading controller and damping terms;
+- :mod:`~ship_sim.dynamics.kernel.radiation`: the linear seakeeping kick (Cummins' radiation
+  states, added mass, wave excitation, viscous roll damping);
+- :mod:`~ship_sim.dynamics.kernel.vessel`: thrust, manoeuvring resistance and wind
+  (``control.mode: actuators``).
 
 The packed arrays (state, parameters, modes, triangle and vertex tables, outputs) are declared
 once in :mod:`ship_sim.dynamics.layout`; their constants are re-exported here because they are
@@ -21,7 +25,8 @@ Nothing allocates inside the sub-step loop.  Every function is compiled with ``c
 of, so an edit of any of them recompiles it.
 """
 from ship_sim.dynamics import control, layout
-from ship_sim.dynamics.kernel import caching, forces, frame, rigid, terms, window
+from ship_sim.dynamics.kernel import (caching, forces, frame, radiation, rigid, terms, vessel,
+                                      window)
 from ship_sim.dynamics.kernel.forces import (active_rows, evaluate, hydrostatic_body,
                                              hydrostatic_world, make_window)
 from ship_sim.dynamics.kernel.frame import advance_frame
@@ -34,9 +39,9 @@ from ship_sim.dynamics.layout import *  # noqa: F401,F403  (the calling conventi
 from ship_sim.geometry import rotation
 from ship_sim.ocean import sampler
 
-caching.bind_to_sources((forces, frame, rigid, terms, window),
-                        (caching, control, forces, frame, layout, rigid, rotation, sampler,
-                         terms, window))
+caching.bind_to_sources((forces, frame, radiation, rigid, terms, vessel, window),
+                        (caching, control, forces, frame, layout, radiation, rigid, rotation,
+                         sampler, terms, vessel, window))
 
 __all__ = ['active_rows', 'advance_frame', 'drift', 'evaluate', 'fill_window', 'grid_bound',
            'hermite_basis', 'hull_in_window', 'hydrostatic_body', 'hydrostatic_world',

@@ -3,7 +3,10 @@
 Methods: ``centroid`` (thesis 2.19: ``F_a = -rho g d A n`` on a wet centroid, torque
 ``r x F_a``) and ``clipped`` (waterline clipping, exact per-piece moments
 ``int x d dA = A/12 (sum x_i d_i + 9 x_c d_c)``), both accumulated in the body frame and
-rotated once per evaluation.
+rotated once per evaluation.  ``clipped`` has two waterlines (``hydrostatics.waterline``):
+``corners`` samples the surface at every corner of every triangle that may be wet and clips
+each; ``level`` samples it once per triangle, level across it, and clips only the triangles
+that plane crosses (the fully wet ones have closed forms), at about the centroid rule's cost.
 
 Speed: the ocean is sampled with the per-evaluation Hermite basis; the grid nodes under the
 hull (the frame's window, :mod:`ship_sim.dynamics.kernel.window`) are time-interpolated once
@@ -25,12 +28,14 @@ import numpy as np
 from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in_window,
                                              setup_window, surface_height, window_height)
-from ship_sim.dynamics.layout import (HYDRO_CENTROID, L_FORCE, L_TORQUE, L_WET_AREA, LOAD_SIZE,
-                                      M_FLAT, M_HYDRO, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
-                                      P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX,
-                                      S_POS, S_TIME, T_AM, T_AN, T_AREA, T_KEY_CENTROID,
-                                      T_KEY_LOWEST, T_N, T_R, T_RADIUS, V_CORNER0, V_CORNER1,
-                                      V_CORNER2, W_I0, W_J0, W_NX, W_NY, W_USE, W_ZMAX,
+from ship_sim.dynamics.layout import (HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
+                                      L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
+                                      O_FORCE, O_TORQUE, O_WET_AREA, P_CELL, P_DENSITY,
+                                      P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX, S_POS,
+                                      S_TIME, T_AM, T_AN, T_AREA, T_KEY_CENTROID, T_KEY_LOWEST,
+                                      T_N, T_R, T_RADIUS, V_CORNER0, V_CORNER1, V_CORNER2,
+                                      V_LEVEL_MOMENT, V_LEVEL_MOMENT_SUM, V_RADIUS_PREFIX,
+                                      W_I0, W_J0, W_NX, W_NY, W_USE, W_ZMAX, W_ZMIN,
                                       WIN_INFO_SIZE)
 from ship_sim.geometry.rotation import rotate
 
@@ -243,6 +248,213 @@ def _clipped_sums(acc, tri, verts, n_tri, pose, sea, zmax_in, zmax_out, flat, wi
                      u2x, u2y, u2z, d0, d1, d2)
 
 
+# --- waterline clipping at the centroid's price ('level' waterline) -------------------------
+#
+# Each triangle meets the sea as the level plane at the surface height sampled at its centroid:
+# its depth is linear, d(r) = d_c - up . (r - r_c) (up = the world vertical in the body frame),
+# so the triangle is fully wet when d_c >= radius, dry when d_c <= -radius, and only the rest
+# (the few the waterline crosses) are clipped.  For a fully wet one the exact integrals of the
+# linear pressure are closed forms: int d n dA = d_c A n (the centroid rule's force) and
+# int r d dA = d_c A r_c - M up with M = int (r - r_c)(r - r_c)^T dA, whose torque
+# -(M up) x n = [n]x M up is summed as the matrix sum of [n]x M (V_LEVEL_MOMENT) and applied
+# to up once.  Exact in still water (Archimedes, to rounding); on waves the surface is level
+# across each triangle at its centroid's height.  The rows certainly below the lowest surface
+# under the hull (:func:`wet_rows`) are summed without tests, their [n]x M read from the running
+# sum V_LEVEL_MOMENT_SUM.
+
+@njit(cache=True, inline='always')
+def _corner_piece(tri, verts, a, dc, upx, upy, upz):
+    """The corner piece of row a cut by the level plane at centroid depth dc.
+
+    The corner whose side of the plane differs from the other two ("odd") and the two edge
+    points where the plane cuts its edges bound a triangle of area t1 t2 A with depths
+    (d_odd, 0, 0): its int d dA = a d_odd / 3 and int r d dA = a d_odd / 12 (2 v_odd + p1 +
+    p2).  Returns (sign, int d dA, int r d dA, a): sign +1 when the piece is the wet part (one
+    wet corner), -1 when it is the dry part (two wet corners: wet = whole - piece), 0 when no
+    corner or every corner is wet.
+    """
+    hc = upx * tri[a, T_R] + upy * tri[a, T_R + 1] + upz * tri[a, T_R + 2]
+    v0x = verts[a, V_CORNER0]
+    v0y = verts[a, V_CORNER0 + 1]
+    v0z = verts[a, V_CORNER0 + 2]
+    v1x = verts[a, V_CORNER1]
+    v1y = verts[a, V_CORNER1 + 1]
+    v1z = verts[a, V_CORNER1 + 2]
+    v2x = verts[a, V_CORNER2]
+    v2y = verts[a, V_CORNER2 + 1]
+    v2z = verts[a, V_CORNER2 + 2]
+    d0 = dc - (upx * v0x + upy * v0y + upz * v0z - hc)     # corner depths on the plane
+    d1 = dc - (upx * v1x + upy * v1y + upz * v1z - hc)
+    d2 = dc - (upx * v2x + upy * v2y + upz * v2z - hc)
+    w0 = d0 > 0.0
+    w1 = d1 > 0.0
+    w2 = d2 > 0.0
+    count = int(w0) + int(w1) + int(w2)
+    if count == 0 or count == 3:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(count)
+    # the odd corner to slot 0: the wet one of one, the dry one of two
+    if count == 1:
+        odd = 0 if w0 else (1 if w1 else 2)
+    else:
+        odd = 0 if not w0 else (1 if not w1 else 2)
+    if odd == 1:
+        v0x, v0y, v0z, v1x, v1y, v1z = v1x, v1y, v1z, v0x, v0y, v0z
+        d0, d1 = d1, d0
+    elif odd == 2:
+        v0x, v0y, v0z, v2x, v2y, v2z = v2x, v2y, v2z, v0x, v0y, v0z
+        d0, d2 = d2, d0
+    t1 = d0 / (d0 - d1)
+    t2 = d0 / (d0 - d2)
+    piece = t1 * t2 * tri[a, T_AREA]
+    s = piece * d0 / 12.0
+    return (1.0 if count == 1 else -1.0, piece * d0 / 3.0,
+            s * (4.0 * v0x + t1 * (v1x - v0x) + t2 * (v2x - v0x)),
+            s * (4.0 * v0y + t1 * (v1y - v0y) + t2 * (v2y - v0y)),
+            s * (4.0 * v0z + t1 * (v1z - v0z) + t2 * (v2z - v0z)), piece, float(count))
+
+
+@njit(cache=True, inline='always')
+def wet_rows(tri, verts, rot, pz, zmin, params, n_tri):
+    """Rows [0, n) that are certainly fully wet (every corner below ``zmin``, the lowest the
+    surface is under the hull), by binary search like :func:`active_rows`.
+
+    A centroid at height ``z_m`` along the model z axis lies at world height ``<= p_z + z_m
+    cos(tilt) + reach sin(tilt)``, and its corners within its radius of it; the rows are sorted
+    by ``z_m`` and ``V_RADIUS_PREFIX`` is the largest radius so far, so ``cos(tilt) z_m +
+    radius_prefix`` does not decrease along the table.
+    """
+    if not zmin > -np.inf:
+        return 0
+    up = (rot[2, 0] * params[P_UP] + rot[2, 1] * params[P_UP + 1]
+          + rot[2, 2] * params[P_UP + 2])                   # cos(tilt)
+    if up <= 1e-3:
+        return 0
+    tilt = math.sqrt(max(0.0, 1.0 - up * up))
+    cut = zmin - pz - tilt * params[P_REACH]
+    cut -= 1e-9 * (1.0 + abs(cut))
+    lo = 0
+    hi = n_tri
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if up * tri[mid, T_KEY_CENTROID] + verts[mid, V_RADIUS_PREFIX] > cut:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(cache=True, inline='always')
+def _level_sums(acc, tri, verts, n_wet, n_tri, pose, sea, zmax_in, zmax_out, flat,
+                whole_in_window, win, view, eta0, rate0, eta1, rate1, basis):
+    """The 'level' waterline over rows [0, n_tri) into acc (body frame, before -rho g); rows
+    [0, n_wet) are certainly fully wet (:func:`wet_rows`: summed without tests)."""
+    _, j0, i0, nxm1, nym1, inv_cell = view
+    upx = pose[6]                                 # row 2 of R: the world vertical, body frame
+    upy = pose[7]
+    upz = pose[8]
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    mx = 0.0
+    my = 0.0
+    mz = 0.0
+    wet = 0.0
+    k0 = 0.0
+    k1 = 0.0
+    k2 = 0.0
+    k3 = 0.0
+    k4 = 0.0
+    k5 = 0.0
+    k6 = 0.0
+    k7 = 0.0
+    k8 = 0.0
+    for a in range(n_wet):          # fully wet: the closed forms, no test
+        x, y, z = _to_world(pose, tri[a, T_R], tri[a, T_R + 1], tri[a, T_R + 2])
+        d = sea - z
+        if whole_in_window:
+            d += window_height(win, x * inv_cell - j0, y * inv_cell - i0)
+        elif not flat:
+            d += surface_height(win, view, eta0, rate0, eta1, rate1, basis, x, y)
+        wet += tri[a, T_AREA]
+        fx += d * tri[a, T_AN]
+        fy += d * tri[a, T_AN + 1]
+        fz += d * tri[a, T_AN + 2]
+        mx += d * tri[a, T_AM]
+        my += d * tri[a, T_AM + 1]
+        mz += d * tri[a, T_AM + 2]
+    if n_wet > 0:                   # their [n]x M, summed in advance
+        last = n_wet - 1
+        k0 = verts[last, V_LEVEL_MOMENT_SUM]
+        k1 = verts[last, V_LEVEL_MOMENT_SUM + 1]
+        k2 = verts[last, V_LEVEL_MOMENT_SUM + 2]
+        k3 = verts[last, V_LEVEL_MOMENT_SUM + 3]
+        k4 = verts[last, V_LEVEL_MOMENT_SUM + 4]
+        k5 = verts[last, V_LEVEL_MOMENT_SUM + 5]
+        k6 = verts[last, V_LEVEL_MOMENT_SUM + 6]
+        k7 = verts[last, V_LEVEL_MOMENT_SUM + 7]
+        k8 = verts[last, V_LEVEL_MOMENT_SUM + 8]
+    for a in range(n_wet, n_tri):
+        x, y, z = _to_world(pose, tri[a, T_R], tri[a, T_R + 1], tri[a, T_R + 2])
+        radius = tri[a, T_RADIUS]
+        if whole_in_window:
+            if z - radius >= zmax_in:
+                continue            # certainly dry: its lowest point is above every wave
+            d = sea - z + window_height(win, x * inv_cell - j0, y * inv_cell - i0)
+        else:
+            u = x * inv_cell - j0
+            v = y * inv_cell - i0
+            inside = (u >= 0.0) & (v >= 0.0) & (u < nxm1) & (v < nym1)
+            if z - radius >= (zmax_in if inside else zmax_out):
+                continue
+            d = sea - z
+            if not flat:
+                d += surface_height(win, view, eta0, rate0, eta1, rate1, basis, x, y)
+        whole = d >= radius         # fully wet: the closed forms above
+        sign = 0.0
+        if not whole:
+            if d <= -radius:
+                continue            # dry
+            # the plane crosses the triangle (or nearly): the corner piece
+            sign, pf, pmx, pmy, pmz, piece, count = _corner_piece(tri, verts, a, d, upx, upy,
+                                                                  upz)
+            whole = count >= 2.0    # two or three wet corners: the whole triangle, minus
+            if sign != 0.0:         # the dry corner piece for two
+                nx = tri[a, T_N]
+                ny = tri[a, T_N + 1]
+                nz = tri[a, T_N + 2]
+                wet += sign * piece
+                fx += sign * pf * nx
+                fy += sign * pf * ny
+                fz += sign * pf * nz
+                mx += sign * (pmy * nz - pmz * ny)
+                my += sign * (pmz * nx - pmx * nz)
+                mz += sign * (pmx * ny - pmy * nx)
+        if whole:
+            wet += tri[a, T_AREA]
+            fx += d * tri[a, T_AN]
+            fy += d * tri[a, T_AN + 1]
+            fz += d * tri[a, T_AN + 2]
+            mx += d * tri[a, T_AM]
+            my += d * tri[a, T_AM + 1]
+            mz += d * tri[a, T_AM + 2]
+            k0 += verts[a, V_LEVEL_MOMENT]
+            k1 += verts[a, V_LEVEL_MOMENT + 1]
+            k2 += verts[a, V_LEVEL_MOMENT + 2]
+            k3 += verts[a, V_LEVEL_MOMENT + 3]
+            k4 += verts[a, V_LEVEL_MOMENT + 4]
+            k5 += verts[a, V_LEVEL_MOMENT + 5]
+            k6 += verts[a, V_LEVEL_MOMENT + 6]
+            k7 += verts[a, V_LEVEL_MOMENT + 7]
+            k8 += verts[a, V_LEVEL_MOMENT + 8]
+    acc[L_FORCE] += fx
+    acc[L_FORCE + 1] += fy
+    acc[L_FORCE + 2] += fz
+    acc[L_TORQUE] += mx + k0 * upx + k1 * upy + k2 * upz
+    acc[L_TORQUE + 1] += my + k3 * upx + k4 * upy + k5 * upz
+    acc[L_TORQUE + 2] += mz + k6 * upx + k7 * upy + k8 * upz
+    acc[L_WET_AREA] += wet
+
+
 # --- one evaluation -------------------------------------------------------------------------
 
 @njit(cache=True, fastmath=_SUM_FASTMATH)
@@ -283,6 +495,16 @@ def hydrostatic_body(tri, verts, rot, px, py, pz, t, params, modes,
         n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_CENTROID)
         _centroid_sums(acc, tri, n_tri, pose, sea, zmax_in, zmax_out, flat, False, win, view,
                        eta0, rate0, eta1, rate1, basis)
+    elif modes[M_HYDRO] == HYDRO_LEVEL and all_in:
+        n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_LOWEST)
+        n_wet = wet_rows(tri, verts, rot, pz, winfo[W_ZMIN], params, n_tri)
+        _level_sums(acc, tri, verts, n_wet, n_tri, pose, sea, zmax_in, zmax_out, flat, True,
+                    win, view, eta0, rate0, eta1, rate1, basis)
+    elif modes[M_HYDRO] == HYDRO_LEVEL:
+        n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_LOWEST)
+        n_wet = wet_rows(tri, verts, rot, pz, sea, params, n_tri) if flat else 0
+        _level_sums(acc, tri, verts, n_wet, n_tri, pose, sea, zmax_in, zmax_out, flat, False,
+                    win, view, eta0, rate0, eta1, rate1, basis)
     else:
         n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_LOWEST)
         _clipped_sums(acc, tri, verts, n_tri, pose, sea, zmax_in, zmax_out, flat, win, view,
@@ -307,7 +529,7 @@ def evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, wi
 @njit(cache=True)
 def make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo):
     """Set up the frame's ocean window; the (rows, columns) array to fill (maybe 0 x 0)."""
-    samples = tri.shape[0] * (1 if modes[M_HYDRO] == HYDRO_CENTROID else 3)
+    samples = tri.shape[0] * (3 if modes[M_HYDRO] == HYDRO_CLIPPED else 1)
     nodes = setup_window(state, params, modes, samples, eta0, rate0, eta1, rate1, rot, winfo)
     if nodes > 0:
         return np.empty((np.int64(winfo[W_NY]), np.int64(winfo[W_NX])))

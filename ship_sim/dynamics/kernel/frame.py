@@ -7,7 +7,12 @@ composition6): a drift (:func:`ship_sim.dynamics.kernel.rigid.drift`, with the c
 error integrals over it), then a kick framed by two half velocity flows
 (:func:`ship_sim.dynamics.kernel.terms.velocity_flow`).  The kick's forces at the frozen pose
 and time: the pressure load (:mod:`ship_sim.dynamics.kernel.forces`, thesis 2.19), gravity
-with its per-centroid torque, the PID position and integral terms and the heading torque.
+with its per-centroid torque, the PID position and integral terms and the heading torque,
+and in ``control.mode: actuators`` thrust, resistance and wind
+(:mod:`ship_sim.dynamics.kernel.vessel`).
+With ``hydrodynamics.model: linear`` the kick is Cummins' (added mass, radiation memory, wave
+excitation, viscous roll damping) between two half flows of the radiation states
+(:mod:`ship_sim.dynamics.kernel.radiation`).
 """
 from __future__ import annotations
 
@@ -15,22 +20,26 @@ from numba import njit
 import numpy as np
 
 from ship_sim.dynamics.kernel.forces import evaluate, make_window, report_load
+from ship_sim.dynamics.kernel.radiation import linear_apply_load, radiation_flow
 from ship_sim.dynamics.kernel.rigid import apply_load, drift, sync_angular
 from ship_sim.dynamics.kernel.terms import (control, integrals_after, integrals_before,
                                             switches, velocity_flow)
-from ship_sim.dynamics.layout import (C_FORCE, C_TORQUE_Z, CONTROL_SIZE, L_FORCE, L_TORQUE,
-                                      LOAD_SIZE, M_SUBSTEPS, O_EVALUATIONS, P_FIRST_MOMENT,
-                                      P_GRAVITY, P_MASS, P_STEP, WIN_INFO_SIZE)
+from ship_sim.dynamics.kernel.vessel import vessel_load
+from ship_sim.dynamics.layout import (C_FORCE, C_TORQUE_Z, CONTROL_SIZE, HYDRODYNAMICS_LINEAR,
+                                      L_FORCE, L_TORQUE, LOAD_SIZE, M_HYDRODYNAMICS,
+                                      M_SUBSTEPS, M_VESSEL, O_EVALUATIONS, P_FIRST_MOMENT,
+                                      P_GRAVITY, P_MASS, P_STEP, STATE_SIZE, WIN_INFO_SIZE)
 from ship_sim.geometry.rotation import rotate
 
 
 @njit(cache=True, inline='always')
 def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc,
-          forcing):
+          forcing, nu, hload):
     """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11).
 
     ``forcing``: the controller's force and yaw torque (:data:`ship_sim.dynamics.layout.
-    CONTROL`, zero when it is off).
+    CONTROL`, zero when it is off); ``nu``, ``hload``: 6-vector scratch of the linear
+    hydrodynamics (:func:`ship_sim.dynamics.kernel.radiation.linear_apply_load`).
     """
     evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
     g = params[P_GRAVITY]
@@ -46,7 +55,20 @@ def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, w
     fy += forcing[C_FORCE + 1]
     fz += forcing[C_FORCE + 2]
     tz += forcing[C_TORQUE_Z]            # heading torque
-    apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz)
+    if modes[M_VESSEL] != 0:
+        # thrust, resistance and wind (control.mode actuators)
+        vx, vy, vz, wx, wy, wz = vessel_load(state, params, modes, rot)
+        fx += vx
+        fy += vy
+        fz += vz
+        tx += wx
+        ty += wy
+        tz += wz
+    if modes[M_HYDRODYNAMICS] == HYDRODYNAMICS_LINEAR:
+        # Cummins: added mass, radiation memory, wave excitation, viscous roll damping
+        linear_apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz, nu, hload)
+    else:
+        apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz)
 
 
 @njit(cache=True, nogil=True)
@@ -67,6 +89,10 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     tv = np.empty(3)
     forcing = np.zeros(CONTROL_SIZE)
     winfo = np.zeros(WIN_INFO_SIZE)
+    linear = modes[M_HYDRODYNAMICS] == HYDRODYNAMICS_LINEAR
+    nu = np.zeros(6)
+    hload = np.zeros(6)
+    zbuf = np.zeros(state.shape[0] - STATE_SIZE)       # the radiation states' scratch
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
@@ -93,10 +119,14 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                 if need_flow:
                     velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
                                   rot, tp, tv)
+                if linear:
+                    radiation_flow(state, params, modes, rot, k, nu, zbuf)
                 if need_control:
                     control(state, params, modes, key_times, key_pos, rot, tp, tv, forcing)
                 _kick(state, kc * h, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
-                      winfo, rot, acc, forcing)
+                      winfo, rot, acc, forcing, nu, hload)
+                if linear:
+                    radiation_flow(state, params, modes, rot, k, nu, zbuf)
                 if need_flow:
                     velocity_flow(state, half * h, half, params, modes, key_times, key_pos,
                                   rot, tp, tv)

@@ -18,7 +18,7 @@ import numpy as np
 from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.layout import (M_FLAT, P_BOX_CENTER, P_BOX_HALF, P_CELL, P_GRID_T0,
                                       P_GRID_T1, P_SEA_LEVEL, P_ZMAX, S_POS, S_VEL, W_I0, W_J0,
-                                      W_NX, W_NY, W_USE, W_ZMAX, W_ZMAX_FRAME)
+                                      W_NX, W_NY, W_USE, W_ZMAX, W_ZMAX_FRAME, W_ZMIN)
 from ship_sim.ocean.sampler import bilinear_mix, hermite_node, hermite_weights, sample_height
 
 #: Use the window when its nodes are fewer than this many times the samples per evaluation.
@@ -78,6 +78,7 @@ def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot,
         winfo[W_NY] = 0.0
         winfo[W_ZMAX_FRAME] = params[P_SEA_LEVEL]
         winfo[W_ZMAX] = params[P_SEA_LEVEL]
+        winfo[W_ZMIN] = params[P_SEA_LEVEL]          # flat: the surface is the sea level
         return 0
     state_matrix(state, rot)
     cell = params[P_CELL]
@@ -110,6 +111,7 @@ def setup_window(state, params, modes, n_samples, eta0, rate0, eta1, rate1, rot,
     else:
         winfo[W_ZMAX_FRAME] = params[P_ZMAX]
     winfo[W_ZMAX] = winfo[W_ZMAX_FRAME]
+    winfo[W_ZMIN] = -np.inf                           # until a fill
     return np.int64(nodes) if 0 < nodes <= WINDOW_NODES_PER_SAMPLE * n_samples else -1
 
 
@@ -121,6 +123,7 @@ def fill_window(win, winfo, params, eta0, rate0, eta1, rate1, t):
     j0 = np.int64(winfo[W_J0])
     i0 = np.int64(winfo[W_I0])
     top = -np.inf
+    bottom = np.inf
     for i in range(np.int64(winfo[W_NY])):
         gi = (i0 + i) & mask
         for j in range(np.int64(winfo[W_NX])):
@@ -128,8 +131,10 @@ def fill_window(win, winfo, params, eta0, rate0, eta1, rate1, t):
             value = hermite_node(eta0, rate0, eta1, rate1, b00, b10, b01, b11, gi, gj)
             win[i, j] = value
             top = max(top, value)
+            bottom = min(bottom, value)
     winfo[W_USE] = 1.0
     winfo[W_ZMAX] = params[P_SEA_LEVEL] + top + 1e-9 * (1.0 + abs(top))
+    winfo[W_ZMIN] = params[P_SEA_LEVEL] + bottom - 1e-9 * (1.0 + abs(bottom))
 
 
 @njit(cache=True, inline='always')

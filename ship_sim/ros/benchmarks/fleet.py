@@ -9,7 +9,9 @@ frame, wave grid 2 Hz, hull 1 Hz), and reads the real-time factor each node achi
 period).  ``k`` grows (torus: 1, 2, 4, 8, 12, 16, 20, 24, 32; cargo: 1 .. 6, 8) until the slowest
 ship falls below 0.95; printed per ``k``: slowest and mean achieved RTF, and the machine's
 load.  A ship "holds" real time when its RTF stays >= 0.95.  ``--quick``: fewer ``k`` and
-shorter measurements.  Other processes on a shared machine lower the figures.
+shorter measurements.  Other processes on a shared machine lower the figures.  Each process
+here computes the ocean for itself; ships composed in one process share one surface and
+compute it once per frame (``ship_sim/ocean/shared.py``), which this suite does not measure.
 """
 from __future__ import annotations
 

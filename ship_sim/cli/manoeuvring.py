@@ -1,0 +1,116 @@
+"""``ship-sim manoeuvring``: the vessel model's coefficients, as derived from the mesh.
+
+Prints the hull quantities at the calm-water draft (wetted area, waterline length, lateral
+profile, above-water areas), the surge resistance (ITTC-57 with the form factor, or the user
+curve) at a few speeds, the cross-flow drag coefficients, the wind areas and coefficients, the
+actuators with their limits, and the speed at which the forward thrust of the fixed thrusters
+along the bow equals the resistance.  ``--json`` prints one object (SI units).  No simulation
+is built (nothing is compiled).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ship_sim.config import Config
+from ship_sim.dynamics import layout
+from ship_sim.errors import ParameterError
+from ship_sim.hull.builtin import builtin_actuators
+from ship_sim.hull.loading import load_hull
+from ship_sim.vessel.actuators import parse_actuators
+from ship_sim.vessel.model import Vessel
+
+KNOT = 0.514444  # m/s
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--json', action='store_true',
+                        help='Print the coefficients as one JSON object (SI units).')
+    parser.add_argument('--speeds', default='2,4,6,8,10,12,14,16', metavar='KNOTS',
+                        help='Comma-separated speeds (knots) of the resistance table.')
+
+
+def report(config: Config, speeds_knots) -> dict:
+    """The coefficients of the configured ship (see the module docstring)."""
+    hull = load_hull(config)
+    vertices = np.asarray(hull.vertices, float)
+    box = (vertices.min(axis=0), vertices.max(axis=0))
+    text = config['vessel.actuators']
+    entries = (builtin_actuators(config['ship.mesh'], box, float(hull.total_mass))
+               if not text.strip() else text)
+    vessel = Vessel(config, hull, parse_actuators(entries, box))
+    vessel.pack(config, np.zeros(layout.PARAM_SIZE), np.eye(3))
+    c = vessel.coefficients()
+    geo = vessel.geometry
+    ahead = sum(a.max_forward * a.direction[0] for a in vessel.actuators
+                if a.kind == 'thruster' and a.direction[0] > 0.5)
+    ahead += sum(a.max_forward for a in vessel.actuators if a.kind == 'azimuth')
+    full_speed = None
+    if ahead > 0.0 and vessel.surge_resistance(100.0) > ahead:
+        full_speed = brentq(lambda v: vessel.surge_resistance(v) - ahead, 0.0, 100.0)
+    lateral_area = float(np.sum(geo.strip_draft) * geo.strip_width)
+    return {
+        'hull': hull.name, 'mass': float(hull.total_mass),
+        'draft': geo.draft, 'wetted_area': c['wetted_area'],
+        'waterline_length': c['waterline_length'], 'waterline_beam': geo.waterline_beam,
+        'form_factor': c['form_factor'], 'kinematic_viscosity': c['viscosity'],
+        'resistance_source': 'curve' if c['curve'] is not None else 'ITTC-57',
+        'resistance': [{'speed': v * KNOT, 'knots': v,
+                        'resistance': vessel.surge_resistance(v * KNOT)}
+                       for v in speeds_knots],
+        'crossflow_drag': c['crossflow_drag'], 'underwater_lateral_area': lateral_area,
+        # Y = -Y_vv |v| v, N = -N_rr |r| r for pure sway / pure yaw (the strip sums)
+        'sway_quadratic': float(np.sum(c['strip_coef'])),
+        'yaw_quadratic': float(np.sum(c['strip_coef'] * np.abs(c['strip_x']) ** 3)),
+        'frontal_windage_area': geo.frontal_area, 'lateral_windage_area': geo.lateral_area,
+        'wind_coefficients': list(config['vessel.wind_coefficients']),
+        'windage_centroid': list(c['wind_arm']),
+        'actuators': [{'name': a.name, 'type': a.kind, 'position': list(a.position),
+                       'max_forward': a.max_forward, 'max_reverse': a.max_reverse,
+                       'area': a.area} for a in vessel.actuators],
+        'forward_thrust': ahead,
+        'full_thrust_speed': full_speed,
+    }
+
+
+def _table(r: dict) -> str:
+    rows = [('hull', r['hull'], ''), ('mass', f"{r['mass']:.6g}", 'kg'),
+            ('draft', f"{r['draft']:.4f}", 'm'),
+            ('wetted area S', f"{r['wetted_area']:.6g}", 'm^2'),
+            ('waterline length, beam', f"{r['waterline_length']:.4f}, "
+                                       f"{r['waterline_beam']:.4f}", 'm'),
+            ('form factor k', f"{r['form_factor']:g}", ''),
+            ('surge resistance', r['resistance_source'], '')]
+    rows += [(f"  at {row['knots']:g} kn", f"{row['resistance']:.6g}", 'N')
+             for row in r['resistance']]
+    rows += [('cross-flow C_D', f"{r['crossflow_drag']:g}", ''),
+             ('underwater lateral area', f"{r['underwater_lateral_area']:.6g}", 'm^2'),
+             ('sway quadratic Y_vv', f"{r['sway_quadratic']:.6g}", 'N s^2/m^2'),
+             ('yaw quadratic N_rr', f"{r['yaw_quadratic']:.6g}", 'N m s^2'),
+             ('windage frontal, lateral', f"{r['frontal_windage_area']:.6g}, "
+                                          f"{r['lateral_windage_area']:.6g}", 'm^2'),
+             ('wind c_x, c_y', ', '.join(f'{v:g}' for v in r['wind_coefficients']), '')]
+    for a in r['actuators']:
+        limit = (f"area {a['area']:g} m^2" if a['type'] == 'rudder' else
+                 f"+{a['max_forward']:.4g} / -{a['max_reverse']:.4g} N")
+        rows.append((f"actuator {a['name']}", f"{a['type']}, {limit}", ''))
+    if r['full_thrust_speed'] is not None:
+        rows.append(('full ahead thrust -> speed', f"{r['forward_thrust']:.6g} N -> "
+                     f"{r['full_thrust_speed']:.4f} m/s ({r['full_thrust_speed'] / KNOT:.2f} kn)",
+                     ''))
+    width = max(len(row[0]) for row in rows)
+    return '\n'.join(f'{label:<{width}}  {value} {unit}'.rstrip() for label, value, unit in rows)
+
+
+def run(args: argparse.Namespace, config: Config) -> int:
+    try:
+        speeds = [float(s) for s in args.speeds.split(',') if s.strip()]
+    except ValueError:
+        raise ParameterError(f'--speeds expects comma-separated numbers of knots, got '
+                             f'{args.speeds!r}.') from None
+    result = report(config, speeds)
+    print(json.dumps(result) if args.json else _table(result))
+    return 0

@@ -1,0 +1,539 @@
+"""The time-domain seakeeping model (``hydrodynamics.model: linear``) made ready for the kernel.
+
+From a hydrodynamic database (Capytaine's dataset layout: ``added_mass``,
+``radiation_damping``, ``excitation_force`` over ``omega``, ``wave_direction`` and the six
+rigid-body dofs about the centre of mass, model axes) this module builds
+
+- the Cummins model (Cummins 1962): the infinite-frequency added mass A_inf (from the
+  ``omega = inf`` row) and the radiation memory as a state-space model
+  z' = A_r z + B_r nu, mu = C_r z fitted per coupled mode pair to
+  K(jw) = B(w) + jw (A(w) - A_inf) (Perez & Fossen 2008), :func:`fit_state_space`;
+- the wave excitation of the sea's components (:class:`Excitation`):
+  F_exc(t) = Re sum_c X(w_c, beta_c - psi) a_c exp(i (k_c . x_ship - w_c t)), the phase at
+  the ship's current horizontal position and X at the heading relative to its yaw psi, once at
+  each frame end (with its time derivative; the kernel interpolates by cubic Hermite);
+- the viscous roll damping: -(b1 + b2 |p|) p with b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))) from
+  a user-given fraction zeta of critical and a quadratic coefficient b2 (Ikeda 1978's split
+  into friction, eddy, lift and bilge-keel parts is not computed from the hull form);
+
+and packs them into the parameter block the kernel reads
+(:data:`ship_sim.dynamics.layout.HYDRO`, :mod:`ship_sim.dynamics.kernel.radiation`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import Optional
+
+import numpy as np
+from scipy import linalg
+
+from ship_sim.dynamics import layout
+from ship_sim.errors import ShipSimError
+
+#: Pairs whose peak damping is below this fraction of the diagonal pairs' (geometric mean) are
+#: left out of the radiation model (e.g. heave-pitch of a fore-aft symmetric hull).
+PAIR_THRESHOLD = 0.02
+#: Largest accepted error of the fitted B(w), as a fraction of the pair's peak |B|.
+FIT_TOLERANCE = 0.05
+#: Largest accepted error of the fitted A(w) - A_inf, as a fraction of max |A - A_inf|.
+ADDED_MASS_TOLERANCE = 0.10
+#: Wave components kept from an FFT sea: the largest, holding this fraction of the energy.
+ENERGY_FRACTION = 0.999
+MAX_COMPONENTS = 4096
+
+
+class FitError(ShipSimError):
+    """The radiation state-space fit failed (unstable or inaccurate)."""
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """Radiation memory z' = a z + b nu, mu = c z (model axes, about the COM)."""
+
+    a: np.ndarray        # (n, n)
+    b: np.ndarray        # (n, 6)
+    c: np.ndarray        # (6, n)
+    fit_error: float     # worst |B_fit - B| / max |B| over the pairs fitted
+
+    @property
+    def size(self) -> int:
+        return self.a.shape[0]
+
+    def transfer(self, omega: np.ndarray) -> np.ndarray:
+        """K(jw) of the realisation, (len(omega), 6, 6) complex."""
+        n = self.size
+        out = np.empty((len(omega), 6, 6), dtype=complex)
+        for m, w in enumerate(omega):
+            out[m] = self.c @ np.linalg.solve(1j * w * np.eye(n) - self.a, self.b)
+        return out
+
+
+def _sk_fit(s: np.ndarray, k: np.ndarray, order: int, iterations: int = 20):
+    """Rational K(s) = s P(s) / Q(s) (deg P = order - 2, Q monic of degree order) by
+    Sanathanan-Koerner iterations of Levy's linear least squares; poles reflected stable."""
+    weight = np.ones(len(s))
+    q = None
+    for _ in range(iterations):
+        # unknowns: p_0 .. p_{order-2} (times s^1 .. s^{order-1}), q_0 .. q_{order-1}
+        cols = [s ** (i + 1) for i in range(order - 1)] + [-k * s ** i for i in range(order)]
+        matrix = np.stack(cols, axis=1) * weight[:, None]
+        rhs = k * s ** order * weight
+        real = np.concatenate([matrix.real, matrix.imag])
+        rhs_real = np.concatenate([rhs.real, rhs.imag])
+        x, *_ = np.linalg.lstsq(real, rhs_real, rcond=None)
+        p = x[:order - 1]
+        q = np.concatenate([x[order - 1:], [1.0]])             # ascending, monic
+        q_value = np.polyval(q[::-1], s)
+        weight = 1.0 / np.maximum(np.abs(q_value), 1e-300)
+    poles = np.roots(q[::-1])
+    poles = np.where(poles.real > 0.0, -poles.real + 1j * poles.imag, poles)  # reflect
+    q = np.real(np.poly(poles))[::-1]
+    # refit the numerator for the stabilised denominator (linear)
+    q_value = np.polyval(q[::-1], s)
+    cols = [s ** (i + 1) / q_value for i in range(order - 1)]
+    matrix = np.stack(cols, axis=1)
+    x, *_ = np.linalg.lstsq(np.concatenate([matrix.real, matrix.imag]),
+                            np.concatenate([k.real, k.imag]), rcond=None)
+    p = x
+    return np.concatenate([[0.0], p]), q                     # numerator, denominator ascending
+
+
+def _companion(num: np.ndarray, den: np.ndarray, scale: float):
+    """Controllable canonical realisation of num(s')/den(s') with s' = s / scale."""
+    n = len(den) - 1
+    a = np.zeros((n, n))
+    a[:-1, 1:] = np.eye(n - 1)
+    a[-1, :] = -den[:-1]
+    b = np.zeros(n)
+    b[-1] = 1.0
+    c = np.zeros(n)
+    c[:len(num)] = num
+    return a * scale, b * scale, c      # d/dt = scale d/dt', so A and B scale, C not
+
+
+def fit_state_space(omega: np.ndarray, added_mass: np.ndarray, damping: np.ndarray,
+                    added_mass_inf: np.ndarray, orders=(4, 5, 6, 8, 10)) -> StateSpace:
+    """Fit the radiation memory of every coupled pair (i, j); refuse an unstable or poor fit.
+
+    ``omega`` (W,) finite rad/s, ``added_mass``/``damping`` (W, 6, 6), ``added_mass_inf``
+    (6, 6).  Each pair gets the lowest order of ``orders`` whose B(w) is within
+    :data:`FIT_TOLERANCE` of the pair's peak; the realisations are stacked block-diagonally.
+    """
+    omega = np.asarray(omega, float)
+    scale = float(np.median(omega))
+    s = 1j * omega / scale
+    blocks = []
+    worst = 0.0
+    diag_b = np.array([np.max(np.abs(damping[:, i, i])) for i in range(6)])
+    diag_a = np.array([np.max(np.abs(added_mass[:, i, i] - added_mass_inf[i, i]))
+                       for i in range(6)])
+    for i in range(6):
+        for j in range(6):
+            b_ij = damping[:, i, j]
+            a_ij = added_mass[:, i, j] - added_mass_inf[i, j]
+            peak = np.max(np.abs(b_ij))
+            ref = math.sqrt(diag_b[i] * diag_b[j])
+            if peak <= PAIR_THRESHOLD * max(ref, 1e-300) or peak == 0.0:
+                continue
+            k = b_ij + 1j * omega * a_ij
+            best = None
+            for order in orders:
+                num, den = _sk_fit(s, k, order)
+                fitted = np.polyval(num[::-1], s) / np.polyval(den[::-1], s)
+                error_b = np.max(np.abs(fitted.real - b_ij)) / peak
+                peak_a = max(np.max(np.abs(a_ij)), 1e-9 * math.sqrt(diag_a[i] * diag_a[j]))
+                error_a = np.max(np.abs(fitted.imag / omega - a_ij)) / peak_a
+                if best is None or error_b < best[0]:
+                    best = (error_b, num, den)
+                if error_b <= FIT_TOLERANCE and error_a <= ADDED_MASS_TOLERANCE:
+                    break
+            error_b, num, den = best
+            if error_b > FIT_TOLERANCE:
+                raise FitError(f'the radiation fit of mode pair ({i + 1}, {j + 1}) misses '
+                               f'B(omega) by {100 * error_b:.1f} % of its peak (at most '
+                               f'{100 * FIT_TOLERANCE:.0f} % accepted); give more frequencies.')
+            a, b, c = _companion(num, den, scale)
+            if np.max(np.linalg.eigvals(a).real) >= 0.0:
+                raise FitError(f'the radiation fit of mode pair ({i + 1}, {j + 1}) is unstable '
+                               f'(fit error {100 * error_b:.1f} %); it was refused.')
+            worst = max(worst, error_b)
+            blocks.append((i, j, a, b, c))
+    n = sum(block[2].shape[0] for block in blocks)
+    a_all = np.zeros((n, n))
+    b_all = np.zeros((n, 6))
+    c_all = np.zeros((6, n))
+    start = 0
+    for i, j, a, b, c in blocks:
+        m = a.shape[0]
+        a_all[start:start + m, start:start + m] = a
+        b_all[start:start + m, j] = b
+        c_all[i, start:start + m] = c
+        start += m
+    return StateSpace(a_all, b_all, c_all, worst)
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """Database quantities of the time domain (model axes, about the COM, per unit amplitude)."""
+
+    added_mass_inf: np.ndarray          # (6, 6) kg, kg m, kg m^2
+    radiation: StateSpace
+    omega: np.ndarray                   # (W,) rad/s of the excitation table (finite, ascending)
+    headings: np.ndarray                # (D,) rad, direction the waves travel to, ascending
+    excitation: np.ndarray              # (W, D, 6) complex, N/m and N m/m
+    radiation_omega: np.ndarray         # (R,) rad/s of added_mass
+    added_mass: np.ndarray              # (R, 6, 6), for the natural periods
+    stiffness: np.ndarray               # (6, 6) hydrostatic stiffness (roll damping scale)
+
+    @classmethod
+    def from_dataset(cls, dataset, radiation: Optional[StateSpace] = None) -> 'LinearModel':
+        """From a Capytaine-style dataset (``cpt.assemble_dataset``) holding an omega = inf
+        row; ``radiation`` a ready fit (else :func:`fit_state_space`)."""
+        omega_all = np.asarray(dataset['omega'].values, float)
+        finite = np.isfinite(omega_all) & (omega_all > 0.0)
+        dofs = ('influenced_dof', 'radiating_dof')
+        added = np.asarray(dataset['added_mass'].transpose('omega', *dofs).values, float)
+        damping = np.asarray(dataset['radiation_damping'].transpose('omega', *dofs).values,
+                             float)
+        if 'added_mass_inf' in dataset:
+            a_inf = np.asarray(dataset['added_mass_inf'].transpose(*dofs).values, float)
+        elif np.any(~np.isfinite(omega_all)):
+            a_inf = added[np.argmax(~np.isfinite(omega_all))]
+        else:
+            raise ShipSimError('the hydrodynamic database holds no infinite-frequency added '
+                               'mass (added_mass_inf or an omega = inf row was expected).')
+        order = np.argsort(omega_all[finite])
+        omega = omega_all[finite][order]
+        added = added[finite][order]
+        damping = damping[finite][order]
+        if radiation is None:
+            radiation = fit_state_space(omega, added, damping, a_inf)
+        exc = dataset['excitation_force'].transpose('omega', 'wave_direction',
+                                                    'influenced_dof')
+        exc_omega = np.asarray(exc['omega'].values, float)
+        keep = np.isfinite(exc_omega) & (exc_omega > 0.0)
+        table = np.asarray(exc.values)[keep]
+        exc_omega = exc_omega[keep]
+        o = np.argsort(exc_omega)
+        headings = np.mod(np.asarray(exc['wave_direction'].values, float), 2 * math.pi)
+        h = np.argsort(headings)
+        stiffness = (np.asarray(dataset['hydrostatic_stiffness'].values, float)
+                     if 'hydrostatic_stiffness' in dataset else np.zeros((6, 6)))
+        return cls(a_inf, radiation, exc_omega[o], headings[h], table[o][:, h], omega, added,
+                   stiffness)
+
+    def excitation_at(self, omega: np.ndarray, heading: np.ndarray) -> np.ndarray:
+        """X (len, 6) at each (omega, relative heading): linear in omega (held below the
+        table, zero above it: short waves excite little), periodic linear in heading."""
+        omega = np.asarray(omega, float)
+        heading = np.mod(np.asarray(heading, float), 2 * math.pi)
+        w = self.omega
+        iw = np.clip(np.searchsorted(w, omega) - 1, 0, len(w) - 2) if len(w) > 1 else \
+            np.zeros(len(omega), int)
+        if len(w) > 1:
+            fw = np.clip((omega - w[iw]) / (w[iw + 1] - w[iw]), 0.0, 1.0)
+        else:
+            fw = np.zeros(len(omega))
+        hd = self.headings
+        nd = len(hd)
+        if nd == 1:
+            lo = np.zeros(len(heading), int)
+            hi = lo
+            fh = np.zeros(len(heading))
+        else:
+            ext = np.concatenate([hd, [hd[0] + 2 * math.pi]])
+            lo = np.clip(np.searchsorted(ext, heading, side='right') - 1, 0, nd - 1)
+            below = heading < hd[0]
+            heading = np.where(below, heading + 2 * math.pi, heading)
+            lo = np.where(below, nd - 1, lo)
+            hi = (lo + 1) % nd
+            span = ext[lo + 1] - ext[lo]
+            fh = (heading - ext[lo]) / span
+        x0 = (1 - fh)[:, None] * self.excitation[iw, lo] + fh[:, None] * self.excitation[iw, hi]
+        x1 = ((1 - fh)[:, None] * self.excitation[iw + (len(w) > 1), lo]
+              + fh[:, None] * self.excitation[iw + (len(w) > 1), hi])
+        out = (1 - fw)[:, None] * x0 + fw[:, None] * x1
+        out[omega > w[-1] * (1.0 + 1e-9)] = 0.0
+        return out
+
+    def natural_frequency(self, mode: int, rigid_inertia: float) -> float:
+        """w_n = sqrt(C / (I + A(w_n))) of one uncoupled mode, iterated on A(w)."""
+        stiffness = self.stiffness[mode, mode]
+        if not stiffness > 0.0:
+            return 0.0
+        w = math.sqrt(stiffness / (rigid_inertia + self.added_mass_inf[mode, mode]))
+        for _ in range(50):
+            a = float(np.interp(w, self.radiation_omega, self.added_mass[:, mode, mode]))
+            w = math.sqrt(stiffness / (rigid_inertia + a))
+        return w
+
+
+class Excitation:
+    """The linear wave excitation of a set of wave components on a :class:`LinearModel`.
+
+    Components: complex amplitudes ``amplitude`` (m; the surface is
+    ``Re sum a exp(i (k . x - w t))``), wave vectors ``kx``, ``ky`` (rad/m) and ``omega``.
+    """
+
+    def __init__(self, model: LinearModel, amplitude, kx, ky, omega,
+                 ramp_time: float = 0.0) -> None:
+        self.model = model
+        #: the regular waves' ramp-in (ocean.wave_ramp_time): (1 - cos(pi t / T)) / 2
+        self.ramp_time = float(ramp_time)
+        self.amplitude = np.asarray(amplitude, complex).ravel()
+        self.kx = np.asarray(kx, float).ravel()
+        self.ky = np.asarray(ky, float).ravel()
+        self.omega = np.asarray(omega, float).ravel()
+        self.direction = np.arctan2(self.ky, self.kx)
+        self._yaw = None
+        self._transfer = None
+
+    @classmethod
+    def from_ocean(cls, model: LinearModel, ocean) -> 'Excitation':
+        """The FFT sea's travelling modes (``2 h0(k)`` along +k, ship_sim/ocean/surface.py),
+        the largest ones holding :data:`ENERGY_FRACTION` of the energy."""
+        amplitude = 2.0 * np.asarray(ocean.h0, complex).ravel()
+        energy = np.abs(amplitude) ** 2
+        if not np.any(energy > 0.0):
+            return cls(model, [], [], [], [])
+        order = np.argsort(energy)[::-1]
+        cumulative = np.cumsum(energy[order]) / energy.sum()
+        count = min(int(np.searchsorted(cumulative, ENERGY_FRACTION)) + 1, MAX_COMPONENTS)
+        keep = order[:count]
+        return cls(model, amplitude[keep], np.asarray(ocean.kx).ravel()[keep],
+                   np.asarray(ocean.ky).ravel()[keep], np.asarray(ocean.omega).ravel()[keep])
+
+    def force(self, t: float, x: float, y: float, yaw: float, vx: float = 0.0,
+              vy: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(F, dF/dt) (6,) model axes at time t for the ship's COM at (x, y) moving at
+        (vx, vy) with yaw ``yaw``; X re-interpolated when the yaw moved by more than 0.1 deg."""
+        if self.amplitude.size == 0:
+            return np.zeros(6), np.zeros(6)
+        if self._yaw is None or abs(math.remainder(yaw - self._yaw, 2 * math.pi)) > 1.7e-3:
+            self._transfer = self.model.excitation_at(self.omega, self.direction - yaw)
+            self._yaw = yaw
+        phase = self.kx * x + self.ky * y - self.omega * t
+        rate = self.kx * vx + self.ky * vy - self.omega
+        complex_amp = self.amplitude * np.exp(1j * phase)
+        total = (complex_amp @ self._transfer).real
+        total_rate = ((1j * rate * complex_amp) @ self._transfer).real
+        if 0.0 <= t < self.ramp_time:
+            angle = math.pi * t / self.ramp_time
+            ramp = 0.5 * (1.0 - math.cos(angle))
+            ramp_rate = 0.5 * math.pi / self.ramp_time * math.sin(angle)
+            total, total_rate = ramp * total, ramp * total_rate + ramp_rate * total
+        elif t < 0.0 < self.ramp_time:
+            return np.zeros(6), np.zeros(6)
+        return total, total_rate
+
+
+def roll_damping_coefficient(model: LinearModel, fraction: float, roll_inertia: float) -> float:
+    """b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))), N m s/rad, for a fraction zeta of critical."""
+    if fraction == 0.0:
+        return 0.0
+    c44 = model.stiffness[3, 3]
+    if not c44 > 0.0:
+        return 0.0
+    w = model.natural_frequency(3, roll_inertia)
+    a44 = float(np.interp(w, model.radiation_omega, model.added_mass[:, 3, 3]))
+    return 2.0 * fraction * math.sqrt(c44 * (roll_inertia + a44))
+
+
+def six_by_six(transform: np.ndarray) -> np.ndarray:
+    """blockdiag(T, T) of a 3 x 3 frame change."""
+    out = np.zeros((6, 6))
+    out[:3, :3] = transform
+    out[3:, 3:] = transform
+    return out
+
+
+def pack(model: LinearModel, axes: np.ndarray, mass: float, moments: np.ndarray,
+         step: float, kick_coef: np.ndarray, roll_linear: float,
+         roll_quadratic: float) -> np.ndarray:
+    """The kernel's hydrodynamics block (:data:`ship_sim.dynamics.layout.HYDRO` + matrices).
+
+    ``axes``: the Simulation's principal axes (model coords = axes @ principal), so a model
+    vector is ``axes.T @ v`` in the principal frame; ``moments`` the principal inertia.
+    """
+    to_principal = six_by_six(axes.T)
+    rs = model.radiation
+    n = rs.size
+    a = rs.a
+    b = rs.b @ to_principal.T                       # input nu_model = T^T nu_principal
+    c = to_principal @ rs.c
+    mass_matrix = np.diag([mass, mass, mass, *moments]) + (
+        to_principal @ model.added_mass_inf @ to_principal.T)
+    inv_mass = np.linalg.inv(mass_matrix)
+    block = np.zeros(layout.HYDRO_SIZE + 8 * n + len(kick_coef) * (n * n + 6 * n))
+    block[layout.H_N_STATES] = n
+    block[layout.HYDRO.span('inv_mass')] = inv_mass.ravel()
+    block[layout.HYDRO.span('axes')] = np.asarray(axes, float).ravel()
+    block[layout.HYDRO.span('roll_axis')] = axes[0, :]
+    block[layout.H_ROLL_LINEAR] = roll_linear
+    block[layout.H_ROLL_QUADRATIC] = roll_quadratic
+    start = layout.HYDRO_SIZE
+    block[start:start + 6 * n] = c.ravel()
+    start += 6 * n
+    # the block-diagonal structure of A_r (one block per mode pair): per state the column
+    # range [first, stop) of its block, so the kernel skips the zeros
+    first, stop = _blocks(a)
+    block[start:start + n] = first
+    block[start + n:start + 2 * n] = stop
+    start += 2 * n
+    for kc in kick_coef:
+        dt = 0.5 * float(kc) * step
+        # exp([[A, B], [0, 0]] dt) = [[Phi, Gamma], [0, I]] (Van Loan 1978)
+        augmented = np.zeros((n + 6, n + 6))
+        augmented[:n, :n] = a * dt
+        augmented[:n, n:] = b * dt
+        flow = linalg.expm(augmented)
+        block[start:start + n * n] = flow[:n, :n].ravel()
+        block[start + n * n:start + n * n + 6 * n] = flow[:n, n:].ravel()
+        start += n * n + 6 * n
+    return block
+
+
+def _blocks(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of a block-diagonal matrix, the first and one-past-last column of its block."""
+    n = a.shape[0]
+    first = np.zeros(n)
+    stop = np.zeros(n)
+    lo = 0
+    while lo < n:
+        hi = lo + 1
+        reach = hi
+        while True:
+            nonzero = np.nonzero(np.any(a[lo:reach] != 0.0, axis=0)
+                                 | np.any(a[:, lo:reach] != 0.0, axis=1))[0]
+            reach_new = max(reach, int(nonzero.max()) + 1) if nonzero.size else reach
+            if reach_new == reach:
+                break
+            reach = reach_new
+        first[lo:reach] = lo
+        stop[lo:reach] = reach
+        lo = reach
+    return first, stop
+
+
+def model_to_principal(axes: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """A model-axes 6-vector (force, moment) in the principal frame."""
+    return six_by_six(axes.T) @ force
+
+
+#: Models made from databases in this process, by the database's key (the fit runs once).
+_MODELS: dict = {}
+
+
+def model_from_database(database, radiation: Optional[StateSpace] = None) -> LinearModel:
+    """A :class:`LinearModel` from a :class:`ship_sim.seakeeping.database.Database`, the
+    radiation fitted by :func:`ship_sim.seakeeping.fit.fit_radiation` (FitError, a
+    ShipSimError, if it is unstable or misses B(w))."""
+    cache_key = (str(database.source), str(database.key))
+    if radiation is None and database.key and cache_key in _MODELS:
+        return _MODELS[cache_key]
+    omega = np.asarray(database.omega, float)
+    finite = np.isfinite(omega) & (omega > 0.0)
+    omega = omega[finite]
+    added = np.asarray(database.added_mass, float)[finite]
+    a_inf = np.asarray(database.added_mass_inf, float)
+    if radiation is None:
+        from ship_sim.seakeeping import fit
+        fitted = fit.fit_radiation(database)
+        radiation = StateSpace(np.asarray(fitted.a, float), np.asarray(fitted.b, float),
+                               np.asarray(fitted.c, float),
+                               max(fitted.errors.values(), default=0.0))
+    headings = np.mod(np.asarray(database.headings, float), 2 * math.pi)
+    h = np.argsort(headings)
+    excitation = np.asarray(database.excitation, complex)[finite][:, h]
+    model = LinearModel(a_inf, radiation, omega, headings[h], excitation, omega, added,
+                        np.asarray(database.stiffness, float))
+    if database.key:
+        _MODELS[cache_key] = model
+    return model
+
+
+class Hydrodynamics:
+    """What the Simulation keeps of the linear model: the packed kernel block and the
+    excitation of its sea (:func:`for_simulation`)."""
+
+    def __init__(self, model: LinearModel, excitation: Excitation, source: str) -> None:
+        self.model = model
+        self.excitation = excitation
+        self.source = source
+
+    @property
+    def state_count(self) -> int:
+        return self.model.radiation.size
+
+    def extend_params(self, params: np.ndarray, config, axes: np.ndarray, mass: float,
+                      moments: np.ndarray, kick_coef: np.ndarray) -> np.ndarray:
+        """``params`` followed by the hydrodynamics block for this step and these stages."""
+        model_inertia = axes @ np.diag(moments) @ axes.T          # about the COM, model axes
+        roll_linear = roll_damping_coefficient(self.model, config['hydrodynamics.roll_damping'],
+                                               float(model_inertia[0, 0]))
+        block = pack(self.model, axes, mass, moments, float(params[layout.P_STEP]),
+                     kick_coef, roll_linear,
+                     float(config['hydrodynamics.roll_damping_quadratic']))
+        return np.concatenate([params[:layout.PARAM_SIZE], block])
+
+    def set_excitation(self, params: np.ndarray, state: np.ndarray, axes: np.ndarray,
+                       bow: np.ndarray, t0: float, t1: float) -> None:
+        """Write F_exc and dF/dt at the frame's ends (principal frame) into ``params``."""
+        from ship_sim.geometry.rotation import rotation_matrix
+        rot = rotation_matrix(state[layout.STATE.span('quat')])
+        heading = rot @ bow
+        yaw = math.atan2(heading[1], heading[0])
+        x, y = state[layout.S_POS], state[layout.S_POS + 1]
+        vx, vy = state[layout.S_VEL], state[layout.S_VEL + 1]
+        base = layout.PARAM_SIZE
+        params[base + layout.H_EXC_T0] = t0
+        params[base + layout.H_EXC_T1] = t1
+        span = t1 - t0
+        for t, (value, rate), start, rate_start in (
+                (t0, self.excitation.force(t0, x, y, yaw, vx, vy), layout.H_EXC0,
+                 layout.H_EXC_RATE0),
+                (t1, self.excitation.force(t1, x + vx * span, y + vy * span, yaw, vx, vy),
+                 layout.H_EXC1, layout.H_EXC_RATE1)):
+            params[base + start:base + start + 6] = model_to_principal(axes, value)
+            params[base + rate_start:base + rate_start + 6] = model_to_principal(axes, rate)
+
+
+def _maybe_database(config, hull):
+    """H7's database of this hull, or None and one sentence why (never solves)."""
+    from ship_sim.seakeeping import database as db
+    name = str(config['ship.mesh'])
+    shipped = db.SHIPPED.get(name)
+    cache = db.cache_dir()
+    if (shipped is None or not shipped.is_file()) and not (
+            cache.is_dir() and any(cache.glob('*.nc'))):
+        return None, (f"no seakeeping database for '{name}' (run 'ship-sim seakeeping "
+                      "--prepare')")
+    found, sentence = db.find(config, hull)
+    return found, sentence.rstrip('.')
+
+
+def for_simulation(config, hull, ocean, model: Optional[LinearModel] = None
+                   ) -> tuple[Optional[Hydrodynamics], str]:
+    """The linear model of ``hydrodynamics.model: linear``, or None with the reason (then the
+    Simulation runs ``thesis``); ``model`` a ready one (tests, a user's own coefficients)."""
+    if config['hydrodynamics.model'] != 'linear':
+        return None, ''
+    source = 'the given model'
+    if model is None:
+        try:
+            database, sentence = _maybe_database(config, hull)
+        except ShipSimError as error:
+            database, sentence = None, str(error).rstrip('.')
+        if database is None:
+            return None, f'hydrodynamics.model linear unavailable: {sentence}; using thesis.'
+        try:
+            model = model_from_database(database)
+        except ShipSimError as error:
+            return None, (f'hydrodynamics.model linear unavailable: '
+                          f'{str(error).rstrip(".")}; using thesis.')
+        source = database.source
+    excitation = Excitation.from_ocean(model, ocean)
+    if config['ocean.spectrum'] == 'regular':
+        excitation.ramp_time = float(config['ocean.wave_ramp_time'])
+    return Hydrodynamics(model, excitation, source), ''
