@@ -294,24 +294,19 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
     assert np.std(heights) > 0.01  # a real sea, not zeros
     assert got['pose'].header.frame_id == 'odom'
 
-    # The hull marker: body-frame triangles placed by its pose = the render mesh in the world.
-    spin_until(executor, lambda: got['hull'].header.stamp.sec >= 1, 240.0)
-    node.paused = True   # the last marker published is then the current state's
-    end = time.monotonic() + 0.5
-    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    # The hull marker (REP 105): the render mesh in mesh coordinates, in base_link, identity
+    # pose, frame-locked, so that TF moves it at pose rate (test/ros/test_markers.py has more).
+    spin_until(executor, lambda: got.get('hull') is not None, 240.0)
     marker = got['hull']
-    assert marker.type == Marker.TRIANGLE_LIST and marker.header.frame_id == 'world'
-    hull = node.simulation.hull
-    assert len(marker.points) == 3 * len(hull.render_faces)
-    body = np.array([(p.x, p.y, p.z) for p in marker.points])
+    assert marker.type == Marker.TRIANGLE_LIST and marker.frame_locked
+    assert marker.header.frame_id == node.config['child_frame_id'] == 'base_link'
     o = marker.pose.orientation
-    placed = telemetry.world_points(body, np.zeros(3), [marker.pose.position.x,
-                                    marker.pose.position.y, marker.pose.position.z],
-                                    [o.x, o.y, o.z, o.w])
-    state = node.simulation.state
-    assert seconds(marker.header.stamp) == pytest.approx(state.time)
-    expected = node.simulation.render_vertices()[hull.render_faces].reshape(-1, 3)
-    np.testing.assert_allclose(placed, expected, atol=1e-9)
+    assert (marker.pose.position.x, marker.pose.position.y, marker.pose.position.z,
+            o.x, o.y, o.z, o.w) == (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    hull = node.simulation.hull
+    body = np.array([(p.x, p.y, p.z) for p in marker.points])
+    expected = hull.render_vertices[hull.render_faces].reshape(-1, 3)
+    np.testing.assert_allclose(body, expected, atol=1e-9)
 
 
 def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):

@@ -22,6 +22,9 @@ import rclpy  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
+from ship_sim.config import Config  # noqa: E402
+from ship_sim.hull.loading import load_hull  # noqa: E402
+from ship_sim.ros.frames import base_link_pose  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -48,6 +51,7 @@ def _run(out: pathlib.Path) -> bytes:
 def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(
         tmp_path, ros_context, ros_domain):
     reference = _run(tmp_path / 'run')
+    center_of_mass = load_hull(Config(SETTINGS)).center_of_mass   # base_link = p - R c
     rows = np.loadtxt(tmp_path / 'run' / 'trajectory.csv', delimiter=',', skiprows=1)
     env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
@@ -103,5 +107,7 @@ def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(
     for frame in (FRAMES // 2, FRAMES):
         if frame not in poses:
             pytest.fail(f'no pose of frame {frame} received (got {sorted(poses)[-5:]})')
-        expected = rows[frame, 1:8]                 # x y z qx qy qz qw, float64 from repr
+        row = rows[frame, 1:8]               # centre of mass x y z, qx qy qz qw, from repr
+        origin, orientation = base_link_pose(row[:3], row[3:], center_of_mass)  # REP 105
+        expected = np.concatenate([origin, orientation])
         assert poses[frame].tobytes() == expected.tobytes(), (frame, poses[frame], expected)

@@ -195,7 +195,9 @@ def test_console_script_over_dds(node_process, ros_context):
         assert call(executor, reset, Trigger.Request()).success
         assert spin_until(executor, lambda: seconds(latest['pose'].header.stamp) == 0.0, 240.0)
         p = latest['pose'].pose.position
-        assert (p.x, p.y, p.z) == (0.0, 0.0, 0.0)      # torus.yaml's initial position
+        # torus.yaml's initial centre of mass; base_link (the mesh origin) is the torus' centre
+        # of mass to rounding (its computed centre of mass is ~1e-17 m off the origin)
+        assert np.allclose((p.x, p.y, p.z), (0.0, 0.0, 0.0), rtol=0.0, atol=1e-12)
         assert call(executor, set_paused, SetBool.Request(data=False)).success
         assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.5, 240.0)
     finally:
