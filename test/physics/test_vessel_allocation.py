@@ -25,6 +25,7 @@ from ship_sim.vessel.model import vessel_for
 
 def _vessel(mesh):
     config = Config.load([], [f'ship.mesh="{mesh}"', 'ocean.spectrum="flat"',
+                              'control.mode="actuators"',
                               'vessel.wind_from_ocean=false'])
     hull = load_hull(config)
     vessel = vessel_for(config, hull)
@@ -105,6 +106,7 @@ def test_one_thruster_saturates_to_its_bound_in_closed_form():
 
 def test_thrust_acts_at_its_mount_point():
     config = Config.load([], ['ship.mesh="builtin:box"', 'ocean.spectrum="flat"',
+                              'control.mode="actuators"',
                               'hydrostatics.method="clipped"', 'solver.frame_rate=10.0',
                               'solver.substeps=4', 'vessel.wind_from_ocean=false'])
     sim = Simulation(config)

@@ -31,7 +31,8 @@ ACTUATORS = json.dumps([
 
 def _box():
     return Simulation(Config.load([], [
-        'ship.mesh="builtin:box"', 'ocean.spectrum="flat"', 'hydrostatics.method="clipped"',
+        'ship.mesh="builtin:box"', 'ocean.spectrum="flat"',
+        'control.mode="actuators"', 'hydrostatics.method="clipped"',
         'solver.frame_rate=10.0', 'solver.substeps=4', 'solver.method="leapfrog"',
         'vessel.wind_from_ocean=false', f'vessel.actuators={json.dumps(ACTUATORS)}',
         f'vessel.velocity_time_constant={TIME_CONSTANT}']))

@@ -113,6 +113,7 @@ def test_mount_point_outside_the_hull_is_refused_when_the_ship_is_built():
     entry = dict(GOOD, position=[-6.0, 0.0, 0.0])           # the box is 10 m long
     with pytest.raises(ParameterError, match='bounding box'):
         Simulation(Config.load([], ['ship.mesh="builtin:box"', 'ocean.spectrum="flat"',
+                                    'control.mode="actuators"',
                                     f'vessel.actuators={json.dumps(json.dumps([entry]))}']))
 
 
@@ -127,6 +128,7 @@ SHIP = json.dumps([
 def cargo():
     # a box with the cargo ship's kind of actuators: propeller + rudder
     return Simulation(Config.load([], ['ship.mesh="builtin:box"', 'ocean.spectrum="flat"',
+                                       'control.mode="actuators"',
                                        'solver.substeps=2',
                                        f'vessel.actuators={json.dumps(SHIP)}']))
 
