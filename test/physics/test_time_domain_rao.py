@@ -8,9 +8,8 @@ regular wave travelling to -x (a single mode of the FFT ocean, holding one wavel
 patch), and the steady heave and pitch amplitudes per metre of wave amplitude are read by a
 least-squares fit at the wave frequency over the last periods.  They must lie within 10 % of
 Capytaine's wherever its RAO exceeds 10 % of its peak, from 0.85x to 3x the heave natural
-period (the known gaps of :data:`KNOWN_GAPS` are marked xfail, not hidden; shorter waves are
-not run: the coarse test mesh is solved up to 3.6 rad/s only), and the heave RAO tends to 1 in
-long waves.
+period (shorter waves are not run: the coarse test mesh is solved up to 3.6 rad/s only), and
+the heave RAO tends to 1 in long waves.
 """
 import math
 
@@ -35,13 +34,7 @@ HEAVE_PERIOD = 3.07       # about the box's heave natural period (../shared/docs
 #: Wave periods of the time-domain runs (0.85x to 3x the heave natural period) and the long
 #: wave of the RAO -> 1 check.
 PERIODS = (2.6, 3.1, 3.6, 4.5, 6.5, 9.0)
-#: Known gaps (measured, not explained yet; docs/seakeeping.md): at 2.6 s the time domain is
-#: 13-15 % below Capytaine in heave and pitch, and on the flanks of the sharp pitch resonance
-#: (zeta 0.055, peak at 3.3 s) its pitch is 15-30 % off, as if its resonance sat ~3 % longer.
-KNOWN_GAPS = {(2.6, 'heave'), (2.6, 'pitch'), (3.1, 'pitch'), (3.6, 'pitch')}
-GAP = pytest.mark.xfail(reason='known time-domain gap (see KNOWN_GAPS)', strict=False)
-CASES = [pytest.param(period, mode, marks=[GAP] if (period, mode) in KNOWN_GAPS else [])
-         for period in PERIODS for mode in ('heave', 'pitch')]
+CASES = [(period, mode) for period in PERIODS for mode in ('heave', 'pitch')]
 LONG_PERIOD = 14.0
 
 
