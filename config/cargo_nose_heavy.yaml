@@ -4,3 +4,5 @@
   ros__parameters:
     ship:
       weights: nose_heavy             # painted per-vertex weights (thesis 2.21-2.23)
+    control:
+      mode: force                     # the thesis experiment: PID force at the COM, no actuators

@@ -12,3 +12,5 @@
     damping:
       angular: 0.001                  # fraction per solver step
       linear: 0.0                     # 1/s
+    control:
+      mode: force                     # the thesis experiment: PID force at the COM, no actuators

@@ -6,3 +6,5 @@
     damping:
       angular: 0.0                    # fraction of omega removed per solver step
       linear: 0.0                     # 1/s
+    control:
+      mode: force                     # the thesis experiment: PID force at the COM, no actuators

@@ -15,3 +15,5 @@
       target_velocity: [0.0, 0.0, 0.0]  # m/s
       trajectory_times: [0.0, 25.0]   # s (frames 0 and 500)
       trajectory_positions: [-200.0, 0.0, 3.0, 200.0, 0.0, 3.0]  # m, x y z per keyframe
+    control:
+      mode: force                     # the thesis experiment: PID force at the COM, no actuators

@@ -21,6 +21,7 @@ SPREADINGS = ('none', 'cos2s', 'mitsuyasu', 'donelan_banner', 'cos2')
 SOLVER_METHODS = ('leapfrog', 'composition4', 'sixth', 'composition6')
 HYDROSTATICS_METHODS = ('centroid', 'clipped')
 OCEAN_PRECISIONS = ('float32', 'float64')
+SOLVER_PRECISIONS = ('float64', 'float32')
 HYDROSTATICS_WATERLINES = ('level', 'corners')
 ROTATION_METHODS = ('momentum', 'thesis')
 INSTABILITY_ACTIONS = ('hold', 'reset', 'pause')
@@ -156,6 +157,15 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        "With 'linear': quadratic viscous roll damping, the moment -b2 abs(p) p (p the roll rate).",
        'N m s^2/rad^2', minimum=0.0, maximum=1.0e15, read_only=True),
 
+    # --- viscous roll damping from the hull form (issue 13; ship_sim/seakeeping/ikeda.py) -----
+    _p('hydrodynamics.roll_damping_method', STRING, 'given',
+       "With 'linear': 'given': hydrodynamics.roll_damping and roll_damping_quadratic; "
+       "'ikeda': Ikeda's friction, lift and eddy parts from the hull form (Kawahara, Maekawa "
+       '& Ikeda 2009), replacing the given ones.', choices=('given', 'ikeda'), read_only=True),
+    _p('hydrodynamics.ikeda_speed', DOUBLE, 0.0,
+       "With roll_damping_method 'ikeda': the forward speed of its friction and lift parts.",
+       'm/s', minimum=0.0, maximum=100.0, read_only=True),
+
     # --- clipped hydrostatics at the centroid's price (issue 10) -------------------------------
     _p('hydrostatics.waterline', STRING, 'level',
        "With 'clipped': 'level': one surface sample per triangle, level across it, only the "
@@ -174,6 +184,13 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     _p('solver.rotation', STRING, 'momentum',
        "'momentum': L += tau dt, omega = I^-1 L (keeps the gyroscopic term); 'thesis': "
        'omega += I^-1 tau dt (2.5).', choices=ROTATION_METHODS),
+
+    # --- solver speed (issue 10: the float32 two-phase triangle sums) --------------------------
+    _p('solver.precision', STRING, 'float64',
+       "Triangle sums of the pressure load: 'float64' (the thesis); 'float32': float32 "
+       'offsets, window heights and per-block sums, two phases per block of 128 triangles '
+       "(centroid rule and the 'level' waterline; the rigid state stays float64).",
+       choices=SOLVER_PRECISIONS),
 
     # --- PID controller (thesis 2.5, 3.4, 4.3) -------------------------------------------------
     _p('pid.enabled', BOOL, False, 'Apply the PID force (2.24) to the centre of mass.'),
@@ -391,6 +408,19 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'Natural period of the station-keeping position/heading loop used when pid.enabled / '
        'pid.heading.enabled are false (critically damped).', 's',
        minimum=0.0, maximum=1.0e5, exclusive_minimum=True),
+    # --- vessel: linear hull manoeuvring derivatives (issue 11; ship_sim/vessel/resistance.py)
+    _p('vessel.linear_derivatives', BOOL, True,
+       'Linear hull lift from drift and yaw rate (Clarke et al. 1983 derivatives) on top of '
+       'the cross-flow drag; false = cross-flow drag only.'),
+    _p('vessel.derivative_yv', DOUBLE, 0.0,
+       "Y'_v (prime system, 1/2 rho L^2 U; about midship); 0 = Clarke et al. (1983) from L, "
+       'B, T, C_B.', '', minimum=-1.0, maximum=1.0),
+    _p('vessel.derivative_yr', DOUBLE, 0.0,
+       "Y'_r (1/2 rho L^3 U); 0 = Clarke et al. (1983).", '', minimum=-1.0, maximum=1.0),
+    _p('vessel.derivative_nv', DOUBLE, 0.0,
+       "N'_v (1/2 rho L^3 U); 0 = Clarke et al. (1983).", '', minimum=-1.0, maximum=1.0),
+    _p('vessel.derivative_nr', DOUBLE, 0.0,
+       "N'_r (1/2 rho L^4 U); 0 = Clarke et al. (1983).", '', minimum=-1.0, maximum=1.0),
 )
 
 PARAMETERS_BY_NAME: dict[str, ParameterSpec] = {p.name: p for p in PARAMETERS}

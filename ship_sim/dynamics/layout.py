@@ -15,11 +15,12 @@ numbers a slot.
 - ``OUT`` (``O_``): what a frame reports, float64;
 - ``WINDOW`` (``W_``): the ocean window of a frame (kernel-internal), float64;
 - ``LOAD`` (``L_``): the body-frame pressure load of one evaluation (kernel-internal);
-- ``CONTROL`` (``C_``): the controller's force and yaw torque (kernel-internal).
+- ``CONTROL`` (``C_``): the controller's force and yaw torque (kernel-internal);
+- ``SINGLE`` (``F_``): the float32 rows of the triangle table (``solver.precision`` float32).
 
 Each layout's size has a constant too: ``STATE_SIZE``, ``TRI_COLS``, ``VERTEX_COLS``,
 ``PARAM_SIZE``, ``MODE_SIZE``, ``OUT_SIZE``, ``WIN_INFO_SIZE``, ``LOAD_SIZE``,
-``CONTROL_SIZE`` (:data:`LAYOUTS`).
+``CONTROL_SIZE``, ``SINGLE_ROWS`` (:data:`LAYOUTS`).
 """
 from __future__ import annotations
 
@@ -91,6 +92,11 @@ HYDRO_LEVEL = 2        # 'clipped' with hydrostatics.waterline 'level'
 HYDRODYNAMICS_THESIS = 0
 HYDRODYNAMICS_LINEAR = 1
 HYDRODYNAMICS_MODELS = {'thesis': HYDRODYNAMICS_THESIS, 'linear': HYDRODYNAMICS_LINEAR}
+# solver.precision (ship_sim/dynamics/kernel/forces.py): the float64 triangle sums, or the
+# float32 two-phase ones (the rigid state stays float64 either way)
+PRECISION_FLOAT64 = 0
+PRECISION_FLOAT32 = 1
+PRECISIONS = {'float64': PRECISION_FLOAT64, 'float32': PRECISION_FLOAT32}
 
 # --- state vector ---------------------------------------------------------------------------
 STATE = Layout('state', 'S_', (
@@ -153,6 +159,25 @@ V_LEVEL_MOMENT_SUM = VERTEX.offset('level_moment_sum')
 V_RADIUS_PREFIX = VERTEX.offset('radius_prefix')
 VERTEX_COLS = VERTEX.size
 
+# --- solver.precision float32: the triangle table as float32 rows (structure of arrays) ----
+# single[F_R + k, a] is column k of triangle a's centroid offset; the rows copy TRIANGLE and
+# VERTEX fields (ship_sim/dynamics/kernel/forces.py)
+SINGLE = Layout('single', 'F_', (
+    Field('r', 3, 'centroid offset r_a,init, m'),
+    Field('an', 3, 'A n, m^2'),
+    Field('am', 3, 'A (r x n), m^3'),
+    Field('area', 1, 'A, m^2'),
+    Field('radius', 1, 'max distance of a vertex from the centroid, m'),
+    Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
+))
+F_R = SINGLE.offset('r')
+F_AN = SINGLE.offset('an')
+F_AM = SINGLE.offset('am')
+F_AREA = SINGLE.offset('area')
+F_RADIUS = SINGLE.offset('radius')
+F_LEVEL_MOMENT = SINGLE.offset('level_moment')
+SINGLE_ROWS = SINGLE.size
+
 # --- parameter vector -----------------------------------------------------------------------
 PARAMS = Layout('params', 'P_', (
     Field('density', 1, 'kg/m^3'),
@@ -201,6 +226,9 @@ PARAMS = Layout('params', 'P_', (
     Field('wind', 3, 'true wind velocity, world, m/s (z unused)'),
     Field('wind_coef', 2, '1/2 rho_air c_x A_F and 1/2 rho_air c_y A_L, kg/m'),
     Field('wind_arm', 2, 'model x and z of the lateral windage centroid relative to the COM, m'),
+    Field('hull_linear_on', 1, '1 = linear hull derivatives on (vessel.linear_derivatives)'),
+    Field('hull_linear', 4, '1/2 rho (L^2 Y_v, L^3 Y_r, L^3 N_v, L^4 N_r) primed, midship'),
+    Field('hull_arm', 1, 'model x of midship relative to the COM, m'),
 ))
 P_DENSITY = PARAMS.offset('density')
 P_GRAVITY = PARAMS.offset('gravity')
@@ -247,6 +275,9 @@ P_CURRENT = PARAMS.offset('current')
 P_WIND = PARAMS.offset('wind')
 P_WIND_COEF = PARAMS.offset('wind_coef')
 P_WIND_ARM = PARAMS.offset('wind_arm')
+P_HULL_LINEAR_ON = PARAMS.offset('hull_linear_on')
+P_HULL_LINEAR = PARAMS.offset('hull_linear')
+P_HULL_ARM = PARAMS.offset('hull_arm')
 VESSEL_STRIPS = PARAMS.field('strip_x').size
 VESSEL_CURVE_POINTS = PARAMS.field('curve_speed').size
 PARAM_SIZE = PARAMS.size
@@ -261,6 +292,7 @@ MODES = Layout('modes', 'M_', (
     Field('fixed_velocity', 1, '1: target velocity fixed even with a trajectory'),
     Field('hydrodynamics', 1, 'HYDRODYNAMICS_THESIS or HYDRODYNAMICS_LINEAR'),
     Field('vessel', 1, '1: thrust, resistance and wind in the kick (control.mode actuators)'),
+    Field('precision', 1, 'PRECISION_FLOAT64 or PRECISION_FLOAT32 (the triangle sums)'),
 ))
 M_SUBSTEPS = MODES.offset('substeps')
 M_ROTATION = MODES.offset('rotation')
@@ -270,6 +302,7 @@ M_TRAJECTORY = MODES.offset('trajectory')
 M_FIXED_VELOCITY = MODES.offset('fixed_velocity')
 M_HYDRODYNAMICS = MODES.offset('hydrodynamics')
 M_VESSEL = MODES.offset('vessel')
+M_PRECISION = MODES.offset('precision')
 MODE_SIZE = MODES.size
 
 # --- output vector --------------------------------------------------------------------------
@@ -331,10 +364,11 @@ CONTROL_SIZE = CONTROL.size
 
 # --- hydrodynamics.model linear: the block after PARAMS (params[PARAM_SIZE:]) ---------------
 # The radiation states z follow the state vector (state[STATE_SIZE:], n_states of them), so
-# snapshots carry them.  After this fixed header come the variable-size matrices, row-major:
-# C_r (6 x n), the column range of each state's block of A_r (2 x n), then per solver stage k
-# the exact flow of z over half its kick,
-# Phi_k (n x n) and Gamma_k (n x 6) (ship_sim/dynamics/kernel/radiation.py).
+# snapshots carry them.  After this fixed header comes the sparse radiation model (real modal
+# form, model axes; ship_sim/seakeeping/timedomain.py, pack): [n_phi, n_gamma, n_c], the
+# (row, column) lists of Phi's terms, the (row, input mode) lists of Gamma's, the (output mode,
+# state, value) lists of C_r's, then per solver stage k the values of Phi_k and Gamma_k, the
+# exact flow of z over half its kick (ship_sim/dynamics/kernel/radiation.py).
 HYDRO = Layout('hydro', 'H_', (
     Field('n_states', 1, 'radiation states n'),
     Field('exc_t0', 1, 'time of the excitation at the frame start, s'),
@@ -366,10 +400,12 @@ HYDRO_SIZE = HYDRO.size
 #: Every layout, with the name of its size constant.
 LAYOUTS = {'STATE_SIZE': STATE, 'TRI_COLS': TRIANGLE, 'VERTEX_COLS': VERTEX,
            'PARAM_SIZE': PARAMS, 'MODE_SIZE': MODES, 'OUT_SIZE': OUT, 'WIN_INFO_SIZE': WINDOW,
-           'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL, 'HYDRO_SIZE': HYDRO}
+           'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL, 'HYDRO_SIZE': HYDRO,
+           'SINGLE_ROWS': SINGLE}
 
 __all__ = (['Field', 'Layout', 'LAYOUTS', 'HYDRO_CENTROID', 'HYDRO_CLIPPED', 'HYDRO_METHODS',
             'HYDRODYNAMICS_THESIS', 'HYDRODYNAMICS_LINEAR', 'HYDRODYNAMICS_MODELS', 'HYDRO',
+            'PRECISION_FLOAT32', 'PRECISION_FLOAT64', 'PRECISIONS', 'SINGLE',
             'ROTATION_MOMENTUM', 'ROTATION_MODES', 'ROTATION_THESIS', 'STATE', 'TRIANGLE',
             'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL', 'VESSEL_STRIPS',
             'VESSEL_CURVE_POINTS']

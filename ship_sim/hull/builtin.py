@@ -331,10 +331,19 @@ def builtin_hull(name: str, box_size: tuple[float, float, float] = (10.0, 4.0, 2
 
 # --- default actuators (control.mode actuators; format: ship_sim/vessel/actuators.py) --------
 
-#: Full-power thrust of builtin:cargo's propeller, N: the ITTC-57 resistance (form factor 0.2,
-#: wetted area 3,9xx m^2 from the mesh) at 15 knots, 218 kN, plus the rudder's drag in the
-#: slipstream, so full power gives about 15 knots (docs/vessel.md).
+#: Full-power thrust of builtin:cargo's propeller at 15 knots, N: the ITTC-57 resistance (form
+#: factor 0.2, wetted area 3,9xx m^2 from the mesh) at 15 knots, 218 kN, plus the rudder's drag
+#: in the slipstream, so full power gives about 15 knots (docs/vessel.md).
 CARGO_PROPELLER_THRUST = 2.25e5
+#: Its open-water line K_T = K_T0 (1 - J / J_0), roughly a four-bladed Wageningen B-series
+#: screw of P/D ~ 1 (ship_sim/vessel/actuators.py), and Taylor's wake fraction of a single
+#: screw, w = 0.5 C_B - 0.05 ~ 0.3 at C_B 0.72.
+CARGO_OPEN_WATER = (0.45, 1.1)
+CARGO_WAKE_FRACTION = 0.3
+#: Its bollard pull, N: the setting that delivers CARGO_PROPELLER_THRUST at 15 knots,
+#: T_b - (D sqrt(rho K_T0) / J_0) sqrt(T_b) (1 - w) V = 225 kN at rho 1020, D 4.5 m:
+#: 588 kN (106 rpm, J = 0.68 at 15 knots).
+CARGO_PROPELLER_BOLLARD = 5.88e5
 
 
 def builtin_actuators(name: str, box: tuple, mass: float) -> list[dict]:
@@ -378,9 +387,10 @@ def builtin_actuators(name: str, box: tuple, mass: float) -> list[dict]:
             # fixed-pitch propeller, 4.5 m diameter, its shaft 2.3 m above the keel
             {'name': 'propeller', 'type': 'thruster',
              'position': [low[0] + 0.075 * size[0], 0.0, keel + 2.3 * s],
-             'direction': [1.0, 0.0, 0.0], 'max_forward': CARGO_PROPELLER_THRUST * s ** 3,
+             'direction': [1.0, 0.0, 0.0], 'max_forward': CARGO_PROPELLER_BOLLARD * s ** 3,
              'max_reverse': 0.6 * CARGO_PROPELLER_THRUST * s ** 3, 'time_constant': 8.0,
-             'diameter': 4.5 * s},
+             'diameter': 4.5 * s, 'open_water': list(CARGO_OPEN_WATER),
+             'wake_fraction': CARGO_WAKE_FRACTION},
             # spade rudder in its slipstream: 1.8 % of L T, 35 deg, 2.3 deg/s (IMO SOLAS II-1)
             {'name': 'rudder', 'type': 'rudder',
              'position': [low[0] + 0.06 * size[0], 0.0, keel + 2.3 * s],

@@ -12,6 +12,17 @@ from above.  Rudder lift follows a flat-plate lift slope for a low-aspect-ratio 
 stall angle and dropping to 60 % of the stall lift beyond it; drag is the induced drag
 C_L^2 / (pi Lambda) plus a profile drag of 0.01 (Molland & Turnock, *Marine Rudders and Control
 Surfaces*, 2007, ch. 3).
+
+A propeller with an open-water curve (``open_water: [K_T0, J_0]``, ``wake_fraction`` w, and a
+``diameter`` D) delivers a thrust that falls with the advance ratio J = V_a / (n D),
+V_a = (1 - w) u: the linear fit K_T(J) = K_T0 (1 - J / J_0) of a fixed-pitch propeller's
+open-water curve (Fossen 2021, *Handbook of Marine Craft Hydrodynamics and Motion Control*,
+2nd ed., ch. 9: K_T ~ alpha_1 + alpha_2 J, fitted to the Wageningen B-series).  The thrust
+``max_forward`` is then the bollard pull (J = 0), and a thrust setting T_b (the thrust that
+shaft speed gives at J = 0, T_b = rho D^4 K_T0 n^2) delivers
+T = rho D^4 n^2 K_T(J) = T_b - (D sqrt(rho K_T0) / J_0) sqrt(T_b) V_a, never below 0 (beyond
+J_0 the propeller only windmills; astern thrust and V_a < 0 keep the bollard value, so no
+propeller ever exceeds its bollard pull).
 """
 from __future__ import annotations
 
@@ -37,10 +48,11 @@ RUDDER_PROFILE_DRAG = 0.01
 _COMMON = {'name', 'type', 'position'}
 _FIELDS = {
     'thruster': {'required': _COMMON | {'direction', 'max_forward'},
-                 'optional': {'max_reverse', 'time_constant', 'diameter'}},
+                 'optional': {'max_reverse', 'time_constant', 'diameter', 'open_water',
+                              'wake_fraction'}},
     'azimuth': {'required': _COMMON | {'max_forward'},
                 'optional': {'max_reverse', 'time_constant', 'diameter', 'angle_range',
-                             'rate_limit', 'initial_angle'}},
+                             'rate_limit', 'initial_angle', 'open_water', 'wake_fraction'}},
     'rudder': {'required': _COMMON | {'area'},
                'optional': {'aspect_ratio', 'stall_angle', 'max_angle', 'rate_limit',
                             'propeller'}},
@@ -66,11 +78,38 @@ class Actuator:
     aspect_ratio: float = 1.5          # span^2 / area (rudder)
     stall_angle: float = math.radians(35.0)   # rad (rudder)
     propeller: str = ''                # name of the thruster driving the rudder's inflow
+    open_water: tuple = ()             # (K_T0, J_0) of K_T(J) = K_T0 (1 - J/J_0); () = none
+    wake_fraction: float = 0.0         # w, V_a = (1 - w) u
 
     @property
     def full_circle(self) -> bool:
         """An azimuth that turns all the way round."""
         return self.angle_range[1] - self.angle_range[0] >= 2.0 * math.pi - 1e-9
+
+    def advance_speed(self, along: float) -> float:
+        """V_a = (1 - w) ``along`` (the ship's speed through the water along the thrust
+        direction), m/s, at least 0."""
+        return max((1.0 - self.wake_fraction) * along, 0.0)
+
+    def _speed_slope(self, density: float) -> float:
+        """D sqrt(rho K_T0) / J_0: the thrust lost per sqrt(N) of setting and m/s of V_a."""
+        kt0, j0 = self.open_water
+        return self.diameter * math.sqrt(density * kt0) / j0
+
+    def delivered_thrust(self, setting: float, advance_speed: float, density: float) -> float:
+        """Thrust (N) a setting T_b (N at J = 0) delivers at V_a (module docstring)."""
+        if not self.open_water or setting <= 0.0 or advance_speed <= 0.0:
+            return setting
+        return max(setting - self._speed_slope(density) * math.sqrt(setting) * advance_speed,
+                   0.0)
+
+    def setting_for(self, thrust: float, advance_speed: float, density: float) -> float:
+        """The setting T_b that delivers ``thrust`` at V_a (inverse of delivered_thrust)."""
+        if not self.open_water or thrust <= 0.0 or advance_speed <= 0.0:
+            return thrust
+        a = self._speed_slope(density) * advance_speed
+        root = 0.5 * (a + math.sqrt(a * a + 4.0 * thrust))
+        return root * root
 
     def lift_slope(self) -> float:
         """Helmbold's lift slope dC_L/dalpha of the rudder, 1/rad."""
@@ -180,6 +219,20 @@ def _one(index: int, entry, box: Optional[tuple]) -> Actuator:
             values['time_constant'] = get('time_constant', 0.0, 1.0e4)
         if 'diameter' in entry:
             values['diameter'] = get('diameter', 0.0, 100.0)
+        if 'wake_fraction' in entry:
+            values['wake_fraction'] = get('wake_fraction', 0.0, 0.9)
+        if 'open_water' in entry:
+            curve = entry['open_water']
+            what = f"{where} field 'open_water'"
+            if not isinstance(curve, (list, tuple)) or len(curve) != 2:
+                raise ParameterError(f"parameter '{PARAMETER}': {what} expects [K_T0, J_0] "
+                                     f'(thrust coefficient at J = 0, advance ratio of zero '
+                                     f'thrust), got {curve!r}.')
+            values['open_water'] = (_number(curve[0], what, 0.0, 2.0, positive=True),
+                                    _number(curve[1], what, 0.0, 3.0, positive=True))
+            if not values.get('diameter', 0.0) > 0.0:
+                raise ParameterError(f"parameter '{PARAMETER}': {where} field 'open_water' "
+                                     "needs a propeller 'diameter' > 0.")
     if kind == 'thruster':
         direction = np.array(_vector3(entry['direction'], f"{where} field 'direction'"))
         norm = float(np.linalg.norm(direction))
@@ -263,6 +316,8 @@ def dump_actuators(actuators) -> str:
                          time_constant=a.time_constant)
             if a.diameter:
                 entry['diameter'] = a.diameter
+            if a.open_water:
+                entry.update(open_water=list(a.open_water), wake_fraction=a.wake_fraction)
         if a.kind == 'azimuth':
             entry.update(angle_range=list(a.angle_range), rate_limit=a.rate_limit)
         if a.kind == 'rudder':

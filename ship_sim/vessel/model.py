@@ -20,8 +20,10 @@ compiled frame, :meth:`Vessel.update`:
 3. the allocation (:mod:`ship_sim.vessel.allocation`) spreads the rest over the others;
 4. the actuators respond: thrust first order, T -> T_c + (T - T_c) e^(-dt/tau) (the frame
    uses its mean over the frame), azimuth and rudder angles at most ``rate_limit`` dt per
-   frame; rudder lift and drag from the inflow (ship speed, or a propeller's slipstream
-   u^2 + 8 T / (rho pi D^2) by momentum theory) at the angle of attack;
+   frame; a propeller with an open-water line delivers the thrust of its setting at the
+   advance ratio (:mod:`ship_sim.vessel.actuators`); rudder lift and drag from the inflow
+   (ship speed, or a propeller's slipstream u^2 + 8 T / (rho pi D^2) by momentum theory; the
+   sway velocity at the rudder, v + x_R r) at the angle of attack;
 5. the actuators' wrench about the centre of mass (each force at its mount point, so it rolls
    and pitches the ship) goes to the kernel for the frame; resistance, cross-flow drag and wind
    are evaluated at every kick inside it (:mod:`ship_sim.dynamics.kernel.vessel`).
@@ -40,8 +42,12 @@ from ship_sim.errors import ShipSimError
 from ship_sim.vessel import allocation as alloc
 from ship_sim.vessel.actuators import Actuator, parse_actuators
 from ship_sim.vessel.environment import current_velocity, wind_velocity
-from ship_sim.vessel.resistance import (check_curve, curve_resistance, hull_geometry,
-                                        surge_resistance)
+from ship_sim.vessel.resistance import (check_curve, clarke_derivatives, curve_resistance,
+                                        hull_geometry, surge_resistance)
+
+#: vessel.* overrides of the primed derivatives, in the order Y'_v, Y'_r, N'_v, N'_r.
+DERIVATIVE_PARAMETERS = ('vessel.derivative_yv', 'vessel.derivative_yr',
+                         'vessel.derivative_nv', 'vessel.derivative_nr')
 
 #: Largest velocity target accepted, m/s (and rad/s for the yaw rate).
 MAX_SPEED = 100.0
@@ -120,7 +126,20 @@ class Vessel:
         strip_coef = 0.5 * rho * float(cfg['vessel.crossflow_drag']) * geo.strip_draft * (
             geo.strip_width)
         wind_arm = self._windage_centroid()
+        # linear hull derivatives (Clarke et al. 1983) from L, B, T, C_B, about midship
+        beam, draft = geo.waterline_beam, geo.draft
+        block = geo.volume / max(float(length) * beam * draft, 1e-300)
+        clarke = clarke_derivatives(float(length), beam, draft, block)
+        primed = tuple(float(cfg[name]) or value
+                       for name, value in zip(DERIVATIVE_PARAMETERS, clarke))
+        half = 0.5 * rho
+        dimensional = (half * length ** 2 * primed[0], half * length ** 3 * primed[1],
+                       half * length ** 3 * primed[2], half * length ** 4 * primed[3])
         return {
+            'linear_derivatives': bool(cfg['vessel.linear_derivatives']),
+            'block_coefficient': float(block), 'derivatives_clarke': clarke,
+            'derivatives': primed, 'derivatives_dimensional': dimensional,
+            'midship_x': float(np.mean(geo.strip_x)) - float(self._com[0]),
             'density': rho, 'wetted_area': float(area), 'waterline_length': float(length),
             'form_factor': float(cfg['vessel.form_factor']),
             'viscosity': float(cfg['vessel.kinematic_viscosity']),
@@ -183,6 +202,9 @@ class Vessel:
         params[layout.PARAMS.span('wind')] = wind_velocity(config)
         params[layout.PARAMS.span('wind_coef')] = c['wind_coef']
         params[layout.PARAMS.span('wind_arm')] = c['wind_arm']
+        params[layout.P_HULL_LINEAR_ON] = 1.0 if c['linear_derivatives'] else 0.0
+        params[layout.PARAMS.span('hull_linear')] = c['derivatives_dimensional']
+        params[layout.P_HULL_ARM] = c['midship_x']
         self._write_wrench(params)
 
     # --- the hydrodynamic model in numpy (feed-forward, reports, tests) ------------------------
@@ -200,6 +222,37 @@ class Vessel:
         w = sway + c['strip_x'] * yaw_rate
         y = -c['strip_coef'] * np.abs(w) * w
         return float(y.sum()), float((c['strip_x'] * y).sum())
+
+    def hull_lateral(self, surge: float, sway: float, yaw_rate: float) -> tuple[float, float]:
+        """Sway force and yaw moment about the COM (N, N m) of the cross-flow drag plus the
+        linear derivatives at (surge, sway, yaw rate) through the water (as the kernel)."""
+        y, n = self.crossflow(sway, yaw_rate)
+        c = self._coef
+        if c['linear_derivatives']:
+            speed = abs(surge)
+            y_v, y_r, n_v, n_r = c['derivatives_dimensional']
+            arm = c['midship_x']
+            v_mid = sway + arm * yaw_rate
+            y_lin = speed * (y_v * v_mid + y_r * yaw_rate)
+            y += y_lin
+            n += speed * (n_v * v_mid + n_r * yaw_rate) + arm * y_lin
+        return y, n
+
+    def _delivered(self, actuator: Actuator, setting: float, water, angle: float) -> float:
+        """Thrust (N) of a thruster/azimuth at ``setting`` in the water velocity ``water``
+        (body u, v through the water), its open-water curve if it has one."""
+        if not actuator.open_water:
+            return setting
+        return actuator.delivered_thrust(setting, self._advance(actuator, water, angle),
+                                         float(self.config['density']))
+
+    @staticmethod
+    def _advance(actuator: Actuator, water, angle: float) -> float:
+        if actuator.kind == 'azimuth':
+            along = math.cos(angle) * water[0] + math.sin(angle) * water[1]
+        else:
+            along = actuator.direction[0] * water[0] + actuator.direction[1] * water[1]
+        return actuator.advance_speed(along)
 
     # --- state --------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -347,7 +400,7 @@ class Vessel:
         heading = _heading(rot)
         u, v, r = self.body_velocity(sim)
         current = rot.T @ current_velocity(self.config)
-        water = (u - float(current[0]), v - float(current[1]))
+        water = (u - float(current[0]), v - float(current[1]), r)   # through the water
         demand = self._demand(sim, rot, heading, (u, v, r), water, dt)
         commands = self._allocate(demand, water)
         self._respond(commands, water, dt)
@@ -474,17 +527,19 @@ class Vessel:
         relative_u = target[0] - (body[0] - water[0])
         relative_v = target[1] - (body[1] - water[1])
         ff_x = math.copysign(self.surge_resistance(relative_u), relative_u)
-        ff_y, ff_n = self.crossflow(relative_v, target[2])
+        ff_y, ff_n = self.hull_lateral(relative_u, relative_v, target[2])
         feed = np.array([ff_x, -ff_y, -ff_n])
         return feed + inertia * (error / tau_v + self._velocity_integral / (4.0 * tau_v ** 2))
 
     def _inflow(self, rudder: Actuator, water) -> tuple[float, float]:
         """(axial, lateral) water speed seen by a rudder, m/s (slipstream if it has one)."""
         u = water[0]
-        lateral = water[1]
+        # the sway velocity at the rudder, v + x_R r (it sees the stern's drift in a turn)
+        lateral = water[1] + (rudder.position[0] - float(self._com[0])) * water[2]
         if rudder.propeller:
             prop = self._by_name[rudder.propeller]
-            thrust = self._states[prop.name].thrust
+            state = self._states[prop.name]
+            thrust = self._delivered(prop, state.thrust, water, state.angle)
             if prop.diameter > 0.0 and thrust > 0.0 and u >= 0.0:
                 rho = float(self.config['density'])
                 u = math.sqrt(u * u + 8.0 * thrust / (rho * math.pi * prop.diameter ** 2))
@@ -517,27 +572,29 @@ class Vessel:
                 col = alloc.column(pos, a.direction)
                 if a.name in self._direct_thrust:
                     thrust = self._direct_thrust[a.name]
-                    fixed += col * thrust
+                    fixed += col * self._delivered(a, thrust, water, 0.0)
                     commands[a.name] = (thrust, 0.0)
-                else:
-                    variables.append(alloc.Variable(a.name, 'thrust', col, -a.max_reverse,
-                                                    a.max_forward))
+                else:                   # the variable is the delivered thrust
+                    variables.append(alloc.Variable(
+                        a.name, 'thrust', col, -a.max_reverse,
+                        self._delivered(a, a.max_forward, water, 0.0)))
             elif a.kind == 'azimuth':
                 has_t, has_a = a.name in self._direct_thrust, a.name in self._direct_angle
                 angle = self._direct_angle.get(a.name, st.angle)
                 col = alloc.column(pos, (math.cos(angle), math.sin(angle)))
+                top = self._delivered(a, a.max_forward, water, angle)
                 if has_t:
                     thrust = self._direct_thrust[a.name]
-                    fixed += col * thrust
+                    fixed += col * self._delivered(a, thrust, water, angle)
                     commands[a.name] = (thrust, angle)
                 elif has_a:
                     variables.append(alloc.Variable(a.name, 'thrust', col, -a.max_reverse,
-                                                    a.max_forward))
+                                                    top))
                 else:
                     for comp, direction in (('x', (1.0, 0.0)), ('y', (0.0, 1.0))):
                         variables.append(alloc.Variable(a.name, comp,
                                                         alloc.column(pos, direction),
-                                                        -a.max_forward, a.max_forward))
+                                                        -top, top))
             else:                                       # rudder
                 if a.name in self._direct_angle:
                     angle = self._direct_angle[a.name]
@@ -562,11 +619,13 @@ class Vessel:
             if a.name in commands:
                 continue
             if a.kind == 'thruster':
-                commands[a.name] = (result.values[(a.name, 'thrust')], 0.0)
+                commands[a.name] = (self._setting(a, result.values[(a.name, 'thrust')],
+                                                  water, 0.0), 0.0)
             elif a.kind == 'azimuth':
                 if (a.name, 'thrust') in result.values:
-                    commands[a.name] = (result.values[(a.name, 'thrust')],
-                                        self._direct_angle[a.name])
+                    angle = self._direct_angle[a.name]
+                    commands[a.name] = (self._setting(a, result.values[(a.name, 'thrust')],
+                                                      water, angle), angle)
                 else:
                     fx, fy = result.values[(a.name, 'x')], result.values[(a.name, 'y')]
                     magnitude = math.hypot(fx, fy)
@@ -575,7 +634,8 @@ class Vessel:
                     low, high = a.angle_range
                     if not a.full_circle:
                         angle = min(max(angle, low), high)
-                    commands[a.name] = (min(magnitude, a.max_forward), angle)
+                    commands[a.name] = (min(self._setting(a, magnitude, water, angle),
+                                            a.max_forward), angle)
             else:
                 commands[a.name] = (0.0, self._rudder_angle(a, result.values[(a.name, 'side')],
                                                             water))
@@ -583,6 +643,13 @@ class Vessel:
             saturated=result.saturated, demand=np.asarray(demand, float).copy(),
             achieved=result.achieved + fixed, actuators=result.at_limit)
         return commands
+
+    def _setting(self, actuator: Actuator, thrust: float, water, angle: float) -> float:
+        """The thrust setting (N at J = 0) that delivers ``thrust`` now."""
+        if not actuator.open_water:
+            return thrust
+        return min(actuator.setting_for(thrust, self._advance(actuator, water, angle),
+                                        float(self.config['density'])), actuator.max_forward)
 
     def _rudder_angle(self, rudder: Actuator, side: float, water) -> float:
         """The rudder angle giving side force ``side`` (linear part of the lift curve)."""
@@ -629,7 +696,8 @@ class Vessel:
                     direction = np.asarray(a.direction)
                 else:
                     direction = np.array([math.cos(st.angle), math.sin(st.angle), 0.0])
-                force = mean * direction
+                # the setting's thrust at this advance ratio (open-water curve)
+                force = self._delivered(a, mean, water, st.angle) * direction
             st.force = tuple(float(f) for f in force)
             arm = np.asarray(a.position) - self._com
             wrench[:3] += force

@@ -15,6 +15,18 @@ overridden by a ``vessel.*`` parameter.
   Y_i = -1/2 rho C_D T_i dx |v + x_i r| (v + x_i r), N = sum x_i Y_i, acting at half the
   strip's draft (so it rolls the ship, as it should).
 
+- Sway and yaw, linear: the hull's lift from a drift angle and a yaw rate, the empirical
+  derivatives of Clarke, Gedling & Hine (1983, *Trans. RINA* 125, 45-68; as given in Fossen
+  2021, *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd ed., ch. 6) from the
+  main dimensions L, B, T and C_B = volume / (L B T) (:func:`clarke_derivatives`), made
+  dimensional with 1/2 rho L^2 |u| (Y_v), 1/2 rho L^3 |u| (Y_r, N_v), 1/2 rho L^4 |u| (N_r)
+  about midship: the forward speed |u| is the prime system's U at the small drift angles the
+  regression covers, and a hull's lift vanishes without it (pure sway is cross-flow drag
+  only).  Linear lift plus the quadratic cross-flow drag is Fossen's manoeuvring model
+  (2021, ch. 6): the linear terms dominate at the small drift angles and yaw rates of a
+  turn at speed, the cross-flow drag at large drift and low speed (its slope at zero drift is
+  zero, so the two do not count the same force twice).
+
 All on the velocity relative to the current (:mod:`ship_sim.vessel.environment`).  Roll
 viscous damping is not here (the hydrodynamics model has it).
 """
@@ -121,6 +133,22 @@ def hull_geometry(hull, density: float) -> HullGeometry:
         waterline_beam=beam, strip_x=centres, strip_draft=draft,
         strip_width=length / STRIPS, frontal_area=frontal, lateral_area=lateral,
         length_overall=float(np.ptp(vertices[:, 0])), volume=target)
+
+
+def clarke_derivatives(length: float, beam: float, draft: float,
+                       block: float) -> tuple[float, float, float, float]:
+    """Y'_v, Y'_r, N'_v, N'_r (prime system, about midship) of Clarke, Gedling & Hine (1983).
+
+    Regression of rotating-arm and planar-motion tests on the main dimensions; the sign
+    convention (x bow, y to one side, z completing a right-handed frame) carries over to the
+    model frame (x bow, y port, z up) unchanged: both flip y and the yaw axis together.
+    """
+    scale = math.pi * (draft / length) ** 2
+    b_t, b_l, t_l = beam / draft, beam / length, draft / length
+    return (-scale * (1.0 + 0.40 * block * b_t),
+            -scale * (-0.5 + 2.2 * b_l - 0.080 * b_t),
+            -scale * (0.5 + 2.4 * t_l),
+            -scale * (0.25 + 0.039 * b_t - 0.56 * b_l))
 
 
 def ittc57(reynolds: float) -> float:

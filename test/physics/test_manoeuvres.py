@@ -6,8 +6,13 @@ first overshoot within 5 + (L/V)/2 degrees (10 <= L/V <= 30 s) and the ship answ
 rudder (the heading crosses 10 degrees each way).  Also geometry that holds for any ship: the
 turn is to the side the rudder convention says (positive rudder: starboard), and the
 transfer at 90 degrees is less than the tactical diameter at 180.  The run stops at 180
-degrees (the steady turning diameter needs a full turn: ``ship-sim run`` with
-config/turning_circle.yaml reports it).
+degrees; a second run goes on until the steady turning diameter is measured (the circle
+fitted from 270 degrees on, a full turn) and checks it against what real ships do: 2-4 ship
+lengths for a merchant ship at 35 degrees rudder (IMO MSC/Circ.1053, Explanatory Notes to
+the Standards for Ship Manoeuvrability, which give steady turning diameters of about 2-4 L,
+somewhat under the tactical diameter), at a steady speed of 0.3-0.6 of the approach speed
+(the speed loss of a full-form ship in a hard-over turn: Crane, Eda & Landsburg 1989,
+"Controllability", in *Principles of Naval Architecture* vol. III, SNAME).
 Fewer sub-steps than the thesis' 100 and 10 frames per second (the control rate) keep it
 quick; the figures are from the same functions as ``summary.json``.
 """
@@ -81,3 +86,15 @@ def test_cargo_zigzag_answers_its_rudder_within_imo_overshoot():
     assert 0.0 <= figures['first_overshoot_deg'] <= limit
     assert figures['initial_turning_distance'] <= 2.5 * figures['ship_length']
     assert math.isfinite(figures['second_overshoot_deg'])
+
+
+def test_cargo_steady_turn_has_a_ships_diameter_and_speed_loss():
+    figures, sim = run('turning_circle.yaml',
+                       lambda f: f['steady_turning_diameter'] is not None, 900.0)
+    length = figures['ship_length']
+    steady = figures['steady_turning_diameter']
+    assert steady is not None
+    assert 2.0 * length <= steady <= 4.0 * length
+    assert steady < figures['tactical_diameter']
+    speed = float(np.hypot(*sim.state.velocity[:2]))
+    assert 0.3 * figures['approach_speed'] <= speed <= 0.6 * figures['approach_speed']

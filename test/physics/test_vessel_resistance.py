@@ -22,7 +22,8 @@ RHO = 1020.0
 THRUST = 2000.0        # N per stern thruster
 BOX = ['ship.mesh="builtin:box"', 'ocean.spectrum="flat"', 'hydrostatics.method="clipped"',
        'solver.frame_rate=5.0', 'solver.substeps=4', 'solver.method="leapfrog"',
-       'vessel.wind_from_ocean=false', 'control.mode="actuators"']
+       'vessel.wind_from_ocean=false', 'control.mode="actuators"',
+       'vessel.linear_derivatives=false']    # surge only: a box barge is course-unstable
 
 
 def _thrusters(thrust=THRUST):

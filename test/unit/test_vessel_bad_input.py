@@ -66,6 +66,19 @@ def test_bad_thrust_limit(value):
     _refused(dict(GOOD, max_forward=float(value)), "'max_forward'", 'finite number')
 
 
+@pytest.mark.parametrize('curve, words', [
+    ([0.45], ('[K_T0, J_0]',)), ('steep', ('[K_T0, J_0]',)),
+    ([-0.1, 1.0], ('finite number',)), ([0.45, 'nan'], ('finite number',))])
+def test_bad_open_water_line(curve, words):
+    _refused(dict(GOOD, diameter=2.0, open_water=curve), "'open_water'", *words)
+
+
+def test_open_water_line_needs_a_diameter_and_a_wake_fraction_below_one():
+    _refused(dict(GOOD, open_water=[0.45, 1.1]), "'open_water'", "'diameter'")
+    _refused(dict(GOOD, diameter=2.0, open_water=[0.45, 1.1], wake_fraction=1.5),
+             "'wake_fraction'", 'finite number')
+
+
 def test_negative_reverse_limit():
     _refused(dict(GOOD, max_reverse=-5.0), "'max_reverse'")
 

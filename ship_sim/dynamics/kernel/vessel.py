@@ -10,6 +10,12 @@ world by the state's rotation):
   factor, or a user curve (:mod:`ship_sim.vessel.resistance`);
 - sway/yaw cross-flow drag strip by strip over the lateral profile (Faltinsen 2005 §10.7),
   each strip's force at half its draft;
+- with ``vessel.linear_derivatives`` the hull's linear lift from drift and yaw rate, the
+  Clarke, Gedling & Hine (1983) derivatives made dimensional with the forward speed |u|
+  through the water (the prime system's U at small drift; Fossen 2021 ch. 6 and App. D): at
+  midship, v_m = v + x_m r, Y = |u| (1/2 rho L^2 Y'_v v_m + 1/2 rho L^3 Y'_r r),
+  N = |u| (1/2 rho L^3 N'_v v_m + 1/2 rho L^4 N'_r r) + x_m Y about the COM, at half the
+  draft (:mod:`ship_sim.vessel.resistance`);
 - wind on the above-water areas, on the air velocity relative to the ship
   (:mod:`ship_sim.vessel.environment`).
 
@@ -23,7 +29,8 @@ from numba import njit
 
 from ship_sim.dynamics.kernel.rigid import world_inverse_inertia_apply
 from ship_sim.dynamics.layout import (M_ROTATION, P_CURRENT, P_CURVE_COUNT, P_CURVE_FORCE,
-                                      P_CURVE_SPEED, P_MODEL_AXES, P_STRIP_COEF, P_STRIP_X,
+                                      P_CURVE_SPEED, P_HULL_ARM, P_HULL_LINEAR,
+                                      P_HULL_LINEAR_ON, P_MODEL_AXES, P_STRIP_COEF, P_STRIP_X,
                                       P_STRIP_Z, P_SURGE_COEF, P_SURGE_LENGTH_NU, P_SURGE_Z,
                                       P_THRUST_FORCE, P_THRUST_TORQUE, P_WIND, P_WIND_ARM,
                                       P_WIND_COEF, ROTATION_THESIS, S_MOMENTUM, S_OMEGA, S_VEL,
@@ -114,6 +121,17 @@ def vessel_load(state, params, modes, rot):
         fy += y_i
         mz += x_i * y_i
         mx -= params[P_STRIP_Z + i] * y_i
+    # linear hull lift from drift and yaw rate (Clarke et al. 1983; Fossen 2021 ch. 6)
+    if params[P_HULL_LINEAR_ON] != 0.0:
+        speed_water = abs(u)       # forward speed: lift vanishes in pure sway
+        arm = params[P_HULL_ARM]
+        v_mid = v + arm * r
+        y_lin = speed_water * (params[P_HULL_LINEAR] * v_mid + params[P_HULL_LINEAR + 1] * r)
+        n_lin = speed_water * (params[P_HULL_LINEAR + 2] * v_mid
+                               + params[P_HULL_LINEAR + 3] * r) + arm * y_lin
+        fy += y_lin
+        mz += n_lin
+        mx -= params[P_SURGE_Z] * y_lin
     # wind on the above-water areas: air velocity relative to the ship, model frame
     ax, ay, az = rotate_back(rot, params[P_WIND] - state[S_VEL],
                              params[P_WIND + 1] - state[S_VEL + 1], 0.0 - state[S_VEL + 2])
