@@ -4,7 +4,8 @@
 progress bar) and writes it to the cache (or ``--out FILE.nc``); without it the database is the
 shipped one of a builtin hull or the cached one, checked by its key.  ``--json`` prints the
 natural periods with added mass (coupled linear theory), damping ratios and the RAOs of heave,
-roll and pitch against period and heading (:mod:`ship_sim.seakeeping.frequency`); ``--plot
+roll and pitch against period and heading (:mod:`ship_sim.seakeeping.frequency`) and Ikeda's
+viscous roll damping from the hull form (:mod:`ship_sim.seakeeping.ikeda`); ``--plot
 FILE.png`` draws the RAOs.  ``--coefficients FILE`` reads a user's own coefficients instead
 (a Capytaine NetCDF dataset), without the key check.
 """
@@ -93,6 +94,10 @@ def run(args: argparse.Namespace, config: Config) -> int:
     if args.json or args.plot or not args.prepare:
         from ship_sim.seakeeping import frequency  # scipy fits: only when reporting
         report = frequency.report(db)
+        if not args.coefficients:
+            from ship_sim.seakeeping import ikeda
+            report['roll_damping_ikeda'] = ikeda.report(
+                config, db, report['natural_periods']['roll'])
         if args.plot:
             frequency.plot(db, report, args.plot)
         if args.json:

@@ -12,9 +12,10 @@ rigid-body dofs about the centre of mass, model axes) this module builds
   F_exc(t) = Re sum_c X(w_c, beta_c - psi) a_c exp(i (k_c . x_ship - w_c t)), the phase at
   the ship's current horizontal position and X at the heading relative to its yaw psi, once at
   each frame end (with its time derivative; the kernel interpolates by cubic Hermite);
-- the viscous roll damping: -(b1 + b2 |p|) p with b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))) from
-  a user-given fraction zeta of critical and a quadratic coefficient b2 (Ikeda 1978's split
-  into friction, eddy, lift and bilge-keel parts is not computed from the hull form);
+- the viscous roll damping: -(b1 + b2 |p|) p, either (``hydrodynamics.roll_damping_method:
+  given``) b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))) from a user-given fraction zeta of critical
+  and a given quadratic coefficient b2, or (``ikeda``) from the hull form by Ikeda's method
+  (:mod:`ship_sim.seakeeping.ikeda`: b1 friction + lift, b2 eddy);
 
 and packs them into the parameter block the kernel reads
 (:data:`ship_sim.dynamics.layout.HYDRO`, :mod:`ship_sim.dynamics.kernel.radiation`).
@@ -274,6 +275,9 @@ class Excitation:
 
     Components: complex amplitudes ``amplitude`` (m; the surface is
     ``Re sum a exp(i (k . x - w t))``), wave vectors ``kx``, ``ky`` (rad/m) and ``omega``.
+    The sum over the components (and X's interpolation at the current yaw) is one compiled
+    call per frame for both frame ends
+    (:func:`ship_sim.dynamics.kernel.radiation.excitation_sums`).
     """
 
     def __init__(self, model: LinearModel, amplitude, kx, ky, omega,
@@ -286,8 +290,27 @@ class Excitation:
         self.ky = np.asarray(ky, float).ravel()
         self.omega = np.asarray(omega, float).ravel()
         self.direction = np.arctan2(self.ky, self.kx)
-        self._yaw = None
-        self._transfer = None
+        # X linear in omega between the table's samples, held below it, zero above it
+        # (short waves excite little): those components are left out of the sum
+        w = model.omega
+        inside = self.omega <= w[-1] * (1.0 + 1e-9)
+        self._amplitude = np.ascontiguousarray(self.amplitude[inside])
+        self._kx = np.ascontiguousarray(self.kx[inside])
+        self._ky = np.ascontiguousarray(self.ky[inside])
+        self._omega = np.ascontiguousarray(self.omega[inside])
+        self._direction = np.ascontiguousarray(self.direction[inside])
+        if len(w) > 1:
+            index = np.clip(np.searchsorted(w, self._omega) - 1, 0, len(w) - 2)
+            self._fw = np.clip((self._omega - w[index]) / (w[index + 1] - w[index]), 0.0, 1.0)
+            self._iw = index.astype(np.int64)
+            self._iw1 = self._iw + 1
+        else:
+            self._fw = np.zeros(len(self._omega))
+            self._iw = np.zeros(len(self._omega), np.int64)
+            self._iw1 = self._iw
+        self._table = np.ascontiguousarray(model.excitation, dtype=complex)
+        self._headings = np.ascontiguousarray(model.headings, dtype=float)
+        self._out = np.zeros(24)
 
     @classmethod
     def from_ocean(cls, model: LinearModel, ocean) -> 'Excitation':
@@ -304,28 +327,38 @@ class Excitation:
         return cls(model, amplitude[keep], np.asarray(ocean.kx).ravel()[keep],
                    np.asarray(ocean.ky).ravel()[keep], np.asarray(ocean.omega).ravel()[keep])
 
-    def force(self, t: float, x: float, y: float, yaw: float, vx: float = 0.0,
-              vy: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        """(F, dF/dt) (6,) model axes at time t for the ship's COM at (x, y) moving at
-        (vx, vy) with yaw ``yaw``; X re-interpolated when the yaw moved by more than 0.1 deg."""
-        if self.amplitude.size == 0:
-            return np.zeros(6), np.zeros(6)
-        if self._yaw is None or abs(math.remainder(yaw - self._yaw, 2 * math.pi)) > 1.7e-3:
-            self._transfer = self.model.excitation_at(self.omega, self.direction - yaw)
-            self._yaw = yaw
-        phase = self.kx * x + self.ky * y - self.omega * t
-        rate = self.kx * vx + self.ky * vy - self.omega
-        complex_amp = self.amplitude * np.exp(1j * phase)
-        total = (complex_amp @ self._transfer).real
-        total_rate = ((1j * rate * complex_amp) @ self._transfer).real
+    def _ramp(self, t: float, value: np.ndarray, rate: np.ndarray):
+        """The regular waves' ramp-in applied to (F, dF/dt) at time t."""
         if 0.0 <= t < self.ramp_time:
             angle = math.pi * t / self.ramp_time
             ramp = 0.5 * (1.0 - math.cos(angle))
             ramp_rate = 0.5 * math.pi / self.ramp_time * math.sin(angle)
-            total, total_rate = ramp * total, ramp * total_rate + ramp_rate * total
-        elif t < 0.0 < self.ramp_time:
+            return ramp * value, ramp * rate + ramp_rate * value
+        if t < 0.0 < self.ramp_time:
             return np.zeros(6), np.zeros(6)
-        return total, total_rate
+        return value, rate
+
+    def frame_ends(self, t0: float, t1: float, x: float, y: float, yaw: float,
+                   vx: float = 0.0, vy: float = 0.0):
+        """((F0, dF0/dt), (F1, dF1/dt)) (6,) model axes at t0 for the COM at (x, y) and at t1
+        at (x, y) + (vx, vy) (t1 - t0), heading ``yaw``: one compiled call."""
+        from ship_sim.dynamics.kernel.radiation import excitation_sums
+        out = self._out
+        if self._amplitude.size == 0:
+            out[:] = 0.0
+        else:
+            span = t1 - t0
+            excitation_sums(self._amplitude, self._kx, self._ky, self._omega, self._direction,
+                            self._iw, self._iw1, self._fw, self._table, self._headings, yaw,
+                            t0, x, y, t1, x + vx * span, y + vy * span, vx, vy, out)
+        return (self._ramp(t0, out[0:6].copy(), out[6:12].copy()),
+                self._ramp(t1, out[12:18].copy(), out[18:24].copy()))
+
+    def force(self, t: float, x: float, y: float, yaw: float, vx: float = 0.0,
+              vy: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(F, dF/dt) (6,) model axes at time t for the ship's COM at (x, y) moving at
+        (vx, vy) with yaw ``yaw``."""
+        return self.frame_ends(t, t, x, y, yaw, vx, vy)[0]
 
 
 def roll_damping_coefficient(model: LinearModel, fraction: float, roll_inertia: float) -> float:
@@ -340,6 +373,28 @@ def roll_damping_coefficient(model: LinearModel, fraction: float, roll_inertia: 
     return 2.0 * fraction * math.sqrt(c44 * (roll_inertia + a44))
 
 
+def ikeda_damping(config, hull, model: LinearModel, roll_inertia: float):
+    """Ikeda's viscous roll damping (:mod:`ship_sim.seakeeping.ikeda`) of ``hull`` at its
+    calm-water equilibrium, at the roll natural frequency with added mass (w_n of
+    :meth:`LinearModel.natural_frequency`) and speed ``hydrodynamics.ikeda_speed``."""
+    from scipy.spatial.transform import Rotation
+
+    from ship_sim.hull.equilibrium import solve_equilibrium
+    from ship_sim.seakeeping import ikeda
+
+    eq = solve_equilibrium(config, hull, force_method='clipped', position=(0.0, 0.0), yaw=0.0)
+    rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
+    form = ikeda.hull_form(hull.vertices, hull.faces, hull.center_of_mass, rotation,
+                           float(eq.position[2]), float(config['ocean.sea_level']))
+    omega = model.natural_frequency(3, roll_inertia)
+    if not omega > 0.0:
+        raise ShipSimError('Ikeda roll damping needs a positive roll stiffness C44 in the '
+                           'seakeeping database.')
+    return ikeda.roll_damping(form, omega, float(config['density']),
+                              float(config['vessel.kinematic_viscosity']),
+                              float(config['hydrodynamics.ikeda_speed']))
+
+
 def six_by_six(transform: np.ndarray) -> np.ndarray:
     """blockdiag(T, T) of a 3 x 3 frame change."""
     out = np.zeros((6, 6))
@@ -348,50 +403,104 @@ def six_by_six(transform: np.ndarray) -> np.ndarray:
     return out
 
 
+def modal_form(a: np.ndarray, b: np.ndarray, c: np.ndarray):
+    """A similar realisation (T^-1 A T, T^-1 B, C T) in real modal form per block of ``a``.
+
+    Each block (one mode pair's fit) is diagonalised, a complex pair sigma +- i w with
+    eigenvector v_r +- i v_i giving the real 2 x 2 block [[sigma, w], [-w, sigma]] on
+    (v_r, v_i); a block with (near-)defective eigenvectors (condition > 1e8) is kept as it is.
+    Returns the three matrices and the structural non-zero pattern of the new A (the blocks).
+    """
+    n = a.shape[0]
+    first, stop = _blocks(a)
+    a_m = np.zeros((n, n))
+    b_m = np.zeros_like(b, dtype=float)
+    c_m = np.zeros_like(c, dtype=float)
+    pattern = np.zeros((n, n), bool)
+    lo = 0
+    while lo < n:
+        hi = int(stop[lo])
+        block = a[lo:hi, lo:hi]
+        m = hi - lo
+        values, vectors = np.linalg.eig(block)
+        columns, sizes = [], []
+        if np.all(np.isfinite(values)) and np.linalg.cond(vectors) < 1e8:
+            used = np.zeros(m, bool)
+            for k in range(m):
+                if used[k]:
+                    continue
+                used[k] = True
+                if abs(values[k].imag) <= 1e-12 * abs(values[k]):
+                    columns.append(vectors[:, k].real)
+                    sizes.append(1)
+                    continue
+                free = np.nonzero(~used)[0]
+                partner = free[np.argmin(np.abs(values[free] - np.conj(values[k])))]
+                used[partner] = True
+                columns += [vectors[:, k].real, vectors[:, k].imag]
+                sizes.append(2)
+            transform = np.column_stack(columns)
+        else:
+            transform, sizes = np.eye(m), [m]
+        local = np.zeros((m, m), bool)
+        at = 0
+        for size in sizes:
+            local[at:at + size, at:at + size] = True
+            at += size
+        similar = np.linalg.solve(transform, block @ transform)
+        a_m[lo:hi, lo:hi] = np.where(local, similar, 0.0)
+        pattern[lo:hi, lo:hi] = local
+        rows = np.any(b[lo:hi] != 0.0, axis=0)           # the block's inputs
+        b_m[lo:hi] = np.where(rows, np.linalg.solve(transform, b[lo:hi]), 0.0)
+        outputs = np.any(c[:, lo:hi] != 0.0, axis=1)      # the block's outputs
+        c_m[:, lo:hi] = np.where(outputs[:, None], c[:, lo:hi] @ transform, 0.0)
+        lo = hi
+    return a_m, b_m, c_m, pattern
+
+
 def pack(model: LinearModel, axes: np.ndarray, mass: float, moments: np.ndarray,
          step: float, kick_coef: np.ndarray, roll_linear: float,
          roll_quadratic: float) -> np.ndarray:
-    """The kernel's hydrodynamics block (:data:`ship_sim.dynamics.layout.HYDRO` + matrices).
+    """The kernel's hydrodynamics block (:data:`ship_sim.dynamics.layout.HYDRO` + the sparse
+    radiation model).
 
     ``axes``: the Simulation's principal axes (model coords = axes @ principal), so a model
-    vector is ``axes.T @ v`` in the principal frame; ``moments`` the principal inertia.
+    vector is ``axes.T @ v`` in the principal frame; ``moments`` the principal inertia.  The
+    radiation model stays in model axes (:func:`modal_form`), stored after the header as
+    [n_phi, n_gamma, n_c], Phi's (row, column) lists, Gamma's (row, input mode) lists, C's
+    (output mode, state, value) lists, then per kick stage Phi's and Gamma's values.
     """
     to_principal = six_by_six(axes.T)
     rs = model.radiation
     n = rs.size
-    a = rs.a
-    b = rs.b @ to_principal.T                       # input nu_model = T^T nu_principal
-    c = to_principal @ rs.c
+    a, b, c, pattern = modal_form(rs.a, rs.b, rs.c)
     mass_matrix = np.diag([mass, mass, mass, *moments]) + (
         to_principal @ model.added_mass_inf @ to_principal.T)
     inv_mass = np.linalg.inv(mass_matrix)
-    block = np.zeros(layout.HYDRO_SIZE + 8 * n + len(kick_coef) * (n * n + 6 * n))
+    phi_rows, phi_cols = np.nonzero(pattern)
+    gamma_pattern = np.zeros((n, 6), bool)
+    for i in range(n):                           # the inputs of each state's block
+        gamma_pattern[i] = np.any(b[pattern[i]] != 0.0, axis=0)
+    gamma_rows, gamma_modes = np.nonzero(gamma_pattern)
+    c_modes, c_states = np.nonzero(c)
+    header = np.array([len(phi_rows), len(gamma_rows), len(c_modes)], float)
+    stages = []
+    for kc in kick_coef:
+        dt = 0.5 * float(kc) * step
+        # exp([[A, B], [0, 0]] dt) = [[Phi, Gamma], [0, I]] (Van Loan 1978), per block
+        flow = linalg.expm(np.block([[a * dt, b * dt], [np.zeros((6, n + 6))]]))
+        stages += [flow[:n, :n][phi_rows, phi_cols], flow[:n, n:][gamma_rows, gamma_modes]]
+    block = np.zeros(layout.HYDRO_SIZE)
     block[layout.H_N_STATES] = n
     block[layout.HYDRO.span('inv_mass')] = inv_mass.ravel()
     block[layout.HYDRO.span('axes')] = np.asarray(axes, float).ravel()
     block[layout.HYDRO.span('roll_axis')] = axes[0, :]
     block[layout.H_ROLL_LINEAR] = roll_linear
     block[layout.H_ROLL_QUADRATIC] = roll_quadratic
-    start = layout.HYDRO_SIZE
-    block[start:start + 6 * n] = c.ravel()
-    start += 6 * n
-    # the block-diagonal structure of A_r (one block per mode pair): per state the column
-    # range [first, stop) of its block, so the kernel skips the zeros
-    first, stop = _blocks(a)
-    block[start:start + n] = first
-    block[start + n:start + 2 * n] = stop
-    start += 2 * n
-    for kc in kick_coef:
-        dt = 0.5 * float(kc) * step
-        # exp([[A, B], [0, 0]] dt) = [[Phi, Gamma], [0, I]] (Van Loan 1978)
-        augmented = np.zeros((n + 6, n + 6))
-        augmented[:n, :n] = a * dt
-        augmented[:n, n:] = b * dt
-        flow = linalg.expm(augmented)
-        block[start:start + n * n] = flow[:n, :n].ravel()
-        block[start + n * n:start + n * n + 6 * n] = flow[:n, n:].ravel()
-        start += n * n + 6 * n
-    return block
+    if n == 0:
+        return block
+    return np.concatenate([block, header, phi_rows, phi_cols, gamma_rows, gamma_modes,
+                           c_modes, c_states, c[c_modes, c_states], *stages])
 
 
 def _blocks(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -457,24 +566,38 @@ class Hydrodynamics:
     """What the Simulation keeps of the linear model: the packed kernel block and the
     excitation of its sea (:func:`for_simulation`)."""
 
-    def __init__(self, model: LinearModel, excitation: Excitation, source: str) -> None:
+    def __init__(self, model: LinearModel, excitation: Excitation, source: str,
+                 hull=None) -> None:
         self.model = model
         self.excitation = excitation
         self.source = source
+        self.hull = hull
 
     @property
     def state_count(self) -> int:
         return self.model.radiation.size
 
+    def ikeda(self, config, roll_inertia: float):
+        """Ikeda's viscous roll damping of this hull (:func:`ikeda_damping`), computed once."""
+        found = getattr(self, '_ikeda', None)
+        speed = float(config['hydrodynamics.ikeda_speed'])
+        if found is None or found[0] != speed:
+            self._ikeda = (speed, ikeda_damping(config, self.hull, self.model, roll_inertia))
+        return self._ikeda[1]
+
     def extend_params(self, params: np.ndarray, config, axes: np.ndarray, mass: float,
                       moments: np.ndarray, kick_coef: np.ndarray) -> np.ndarray:
         """``params`` followed by the hydrodynamics block for this step and these stages."""
         model_inertia = axes @ np.diag(moments) @ axes.T          # about the COM, model axes
-        roll_linear = roll_damping_coefficient(self.model, config['hydrodynamics.roll_damping'],
-                                               float(model_inertia[0, 0]))
+        if config['hydrodynamics.roll_damping_method'] == 'ikeda':
+            damping = self.ikeda(config, float(model_inertia[0, 0]))
+            roll_linear, roll_quadratic = damping.linear, damping.eddy_quadratic
+        else:
+            roll_linear = roll_damping_coefficient(
+                self.model, config['hydrodynamics.roll_damping'], float(model_inertia[0, 0]))
+            roll_quadratic = float(config['hydrodynamics.roll_damping_quadratic'])
         block = pack(self.model, axes, mass, moments, float(params[layout.P_STEP]),
-                     kick_coef, roll_linear,
-                     float(config['hydrodynamics.roll_damping_quadratic']))
+                     kick_coef, roll_linear, roll_quadratic)
         return np.concatenate([params[:layout.PARAM_SIZE], block])
 
     def set_excitation(self, params: np.ndarray, state: np.ndarray, axes: np.ndarray,
@@ -489,12 +612,9 @@ class Hydrodynamics:
         base = layout.PARAM_SIZE
         params[base + layout.H_EXC_T0] = t0
         params[base + layout.H_EXC_T1] = t1
-        span = t1 - t0
-        for t, (value, rate), start, rate_start in (
-                (t0, self.excitation.force(t0, x, y, yaw, vx, vy), layout.H_EXC0,
-                 layout.H_EXC_RATE0),
-                (t1, self.excitation.force(t1, x + vx * span, y + vy * span, yaw, vx, vy),
-                 layout.H_EXC1, layout.H_EXC_RATE1)):
+        first, last = self.excitation.frame_ends(t0, t1, x, y, yaw, vx, vy)
+        for (value, rate), start, rate_start in ((first, layout.H_EXC0, layout.H_EXC_RATE0),
+                                                 (last, layout.H_EXC1, layout.H_EXC_RATE1)):
             params[base + start:base + start + 6] = model_to_principal(axes, value)
             params[base + rate_start:base + rate_start + 6] = model_to_principal(axes, rate)
 
@@ -536,4 +656,4 @@ def for_simulation(config, hull, ocean, model: Optional[LinearModel] = None
     excitation = Excitation.from_ocean(model, ocean)
     if config['ocean.spectrum'] == 'regular':
         excitation.ramp_time = float(config['ocean.wave_ramp_time'])
-    return Hydrodynamics(model, excitation, source), ''
+    return Hydrodynamics(model, excitation, source, hull), ''

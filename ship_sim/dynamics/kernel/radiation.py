@@ -15,9 +15,13 @@ second linear flow driven by nu, so each kick becomes the symmetric sequence
 (Strang splitting of the joint linear system, second order and time-symmetric like the
 velocity flows of :func:`ship_sim.dynamics.kernel.terms.velocity_flow`).  Phi_k =
 exp(A_r dt_k), Gamma_k = A_r^-1 (Phi_k - I) B_r are computed once per configuration by
-:mod:`ship_sim.seakeeping.timedomain`.  F_exc (Froude-Krylov + diffraction, linear) is given
-at the frame's two ends with its time derivative and interpolated by cubic Hermite at each
-kick's time; the quadratic viscous roll damping -(b1 + b2 |p|) p acts about the model x axis.
+:mod:`ship_sim.seakeeping.timedomain`, in the real modal form of each mode pair's block
+(1 x 1 and 2 x 2 blocks) and stored as lists of their non-zero terms, so a flow costs a few
+multiplications per state; the radiation model works in model axes (turned by the yaw).
+F_exc (Froude-Krylov + diffraction, linear) is given at the frame's two ends with its time
+derivative and interpolated by cubic Hermite at each kick's time (the sum over the sea's
+components at the two ends is :func:`excitation_sums`, one compiled call per frame); the
+quadratic viscous roll damping -(b1 + b2 |p|) p acts about the model x axis.
 The added mass makes the kick's mass matrix a full 6 x 6 one; its inverse is packed in the
 principal frame.  The linear terms act in the seakeeping frame, the model axes turned by the
 ship's yaw alone (as linear theory about the mean attitude has it; turning them with the roll
@@ -105,23 +109,52 @@ def body_velocity(state, params, modes, rot, nu):
 
 
 @njit(cache=True, inline='always')
+def model_velocity(state, params, modes, rot, nu):
+    """nu = (v, omega) in the seakeeping frame, model-axes components (the radiation model's
+    own axes); rot must hold the current rotation."""
+    c, s = heading(params, rot)
+    vx = state[S_VEL]
+    vy = state[S_VEL + 1]
+    nu[0] = c * vx + s * vy
+    nu[1] = c * vy - s * vx
+    nu[2] = state[S_VEL + 2]
+    wx, wy, wz = _world_omega(state, params, modes, rot)
+    nu[3] = c * wx + s * wy
+    nu[4] = c * wy - s * wx
+    nu[5] = wz
+
+
+@njit(cache=True, inline='always')
+def _term_counts(params):
+    """(start, n_phi, n_gamma, n_c) of the sparse radiation model after the fixed header."""
+    head = BASE + HYDRO_SIZE
+    return head + 3, int(params[head]), int(params[head + 1]), int(params[head + 2])
+
+
+@njit(cache=True, inline='always')
 def radiation_flow(state, params, modes, rot, stage, nu, zbuf):
-    """Exact flow of the radiation states over half of stage ``stage``'s kick, nu frozen."""
+    """Exact flow of the radiation states over half of stage ``stage``'s kick, nu frozen:
+    z <- Phi_k z + Gamma_k nu over the model's non-zero terms (real modal form: Phi_k has
+    1 x 1 and 2 x 2 blocks, Gamma_k one input per state)."""
     n = state_count(params)
     if n == 0:
         return
     state_matrix(state, rot)
-    body_velocity(state, params, modes, rot, nu)
-    bounds = BASE + HYDRO_SIZE + 6 * n            # per state its block's columns [first, stop)
-    phi = bounds + 2 * n + stage * (n * n + 6 * n)
-    gamma = phi + n * n
+    model_velocity(state, params, modes, rot, nu)
+    at, n_phi, n_gamma, n_c = _term_counts(params)
+    phi_rows = at
+    phi_cols = phi_rows + n_phi
+    gamma_rows = phi_cols + n_phi
+    gamma_modes = gamma_rows + n_gamma
+    values = gamma_modes + n_gamma + 3 * n_c + stage * (n_phi + n_gamma)
     for i in range(n):
-        value = 0.0
-        for j in range(int(params[bounds + i]), int(params[bounds + n + i])):
-            value += params[phi + i * n + j] * state[STATE_SIZE + j]
-        for j in range(6):
-            value += params[gamma + i * 6 + j] * nu[j]
-        zbuf[i] = value
+        zbuf[i] = 0.0
+    for t in range(n_phi):
+        zbuf[int(params[phi_rows + t])] += (params[values + t]
+                                            * state[STATE_SIZE + int(params[phi_cols + t])])
+    values += n_phi
+    for t in range(n_gamma):
+        zbuf[int(params[gamma_rows + t])] += params[values + t] * nu[int(params[gamma_modes + t])]
     for i in range(n):
         state[STATE_SIZE + i] = zbuf[i]
 
@@ -142,14 +175,24 @@ def linear_apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz, nu,
     for i in range(6):
         load[i] += (h00 * params[BASE + H_EXC0 + i] + h10 * params[BASE + H_EXC_RATE0 + i]
                     + h01 * params[BASE + H_EXC1 + i] + h11 * params[BASE + H_EXC_RATE1 + i])
-    # radiation memory force mu = C_r z
-    n = state_count(params)
-    out = BASE + HYDRO_SIZE
-    for i in range(6):
-        mu = 0.0
-        for j in range(n):
-            mu += params[out + i * n + j] * state[STATE_SIZE + j]
-        load[i] -= mu
+    # radiation memory force mu = C_r z (model axes; nu is its scratch here)
+    if state_count(params) > 0:
+        at, n_phi, n_gamma, n_c = _term_counts(params)
+        modes_at = at + 2 * n_phi + 2 * n_gamma
+        for i in range(6):
+            nu[i] = 0.0
+        for t in range(n_c):
+            nu[int(params[modes_at + t])] += (
+                params[modes_at + 2 * n_c + t]
+                * state[STATE_SIZE + int(params[modes_at + n_c + t])])
+        m0, m1, m2 = to_seakeeping(params, 1.0, 0.0, nu[0], nu[1], nu[2])   # -> principal
+        m3, m4, m5 = to_seakeeping(params, 1.0, 0.0, nu[3], nu[4], nu[5])
+        load[0] -= m0
+        load[1] -= m1
+        load[2] -= m2
+        load[3] -= m3
+        load[4] -= m4
+        load[5] -= m5
     # viscous roll damping about the model x axis (quadratic; Ikeda 1978 / fraction of critical)
     body_velocity(state, params, modes, rot, nu)
     b1 = params[BASE + H_ROLL_LINEAR]
@@ -188,3 +231,60 @@ def linear_apply_load(state, dt, params, modes, rot, fx, fy, fz, tx, ty, tz, nu,
         state[S_MOMENTUM] = lx
         state[S_MOMENTUM + 1] = ly
         state[S_MOMENTUM + 2] = lz
+
+
+# --- the wave excitation's sum over the sea's components, once per frame ---------------------
+
+@njit(cache=True, inline='always')
+def _heading_weights(headings, heading):
+    """(lo, hi, f): X at ``heading`` (rad, in [0, 2 pi)) is (1 - f) X[lo] + f X[hi], linear
+    and periodic between the table's ascending headings."""
+    nd = headings.shape[0]
+    if nd == 1:
+        return 0, 0, 0.0
+    if heading < headings[0]:
+        lo = nd - 1
+        heading += 2.0 * math.pi
+    else:
+        lo = 0
+        while lo + 1 < nd and headings[lo + 1] <= heading:
+            lo += 1
+    hi = (lo + 1) % nd
+    upper = headings[hi] if lo < nd - 1 else headings[0] + 2.0 * math.pi
+    return lo, hi, (heading - headings[lo]) / (upper - headings[lo])
+
+
+@njit(cache=True)
+def excitation_sums(amplitude, kx, ky, omega, direction, iw, iw1, fw, table, headings, yaw,
+                    t0, x0, y0, t1, x1, y1, vx, vy, out):
+    """F_exc = Re sum_c X(w_c, beta_c - yaw) a_c exp(i (k_c . x - w_c t)) and its time
+    derivative (the ship moving at (vx, vy)) at (t0, x0, y0) and (t1, x1, y1), model axes.
+
+    ``table`` (W, D, 6) complex X, ``headings`` (D,) ascending in [0, 2 pi); per component
+    its frequency's table rows ``iw``, ``iw1`` and weight ``fw`` (linear in omega).
+    ``out`` (24,): F0, dF0/dt, F1, dF1/dt.
+    """
+    for i in range(24):
+        out[i] = 0.0
+    two_pi = 2.0 * math.pi
+    for c in range(amplitude.shape[0]):
+        heading = (direction[c] - yaw) % two_pi
+        lo, hi, fh = _heading_weights(headings, heading)
+        w0 = (1.0 - fw[c]) * (1.0 - fh)
+        w1 = (1.0 - fw[c]) * fh
+        w2 = fw[c] * (1.0 - fh)
+        w3 = fw[c] * fh
+        rate = kx[c] * vx + ky[c] * vy - omega[c]
+        phase0 = kx[c] * x0 + ky[c] * y0 - omega[c] * t0
+        phase1 = kx[c] * x1 + ky[c] * y1 - omega[c] * t1
+        a0 = amplitude[c] * complex(math.cos(phase0), math.sin(phase0))
+        a1 = amplitude[c] * complex(math.cos(phase1), math.sin(phase1))
+        for m in range(6):
+            x = (w0 * table[iw[c], lo, m] + w1 * table[iw[c], hi, m]
+                 + w2 * table[iw1[c], lo, m] + w3 * table[iw1[c], hi, m])
+            f0 = a0 * x
+            f1 = a1 * x
+            out[m] += f0.real
+            out[6 + m] -= rate * f0.imag            # Re(i rate f) = -rate Im f
+            out[12 + m] += f1.real
+            out[18 + m] -= rate * f1.imag

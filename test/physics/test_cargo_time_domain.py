@@ -1,0 +1,124 @@
+"""The builtin cargo ship in the time domain against the frequency domain of its shipped database.
+
+``hydrodynamics.model: linear`` on config/cargo.yaml with the shipped database
+(ship_sim/seakeeping/data/cargo.nc): the steady heave and pitch amplitudes in regular head
+waves must lie within 10 % of the database's own frequency-domain RAO
+(ship_sim/seakeeping/frequency.py, ``[-w^2 (M + A) - i w B + C] xi = X``) wherever it exceeds
+10 % of its peak, and the free roll decay (lightly damped, zeta 0.034: its damped period is the
+natural one within 0.1 %) must have the coupled natural roll period with added mass within
+3 %.  Heave and pitch decays are not compared: at zeta 0.2 their frequency-dependent damping
+shifts the decay period away from the undamped natural one (the box's test,
+test/physics/test_cummins_decay.py, compares them with the complex root).  A slower test
+(about a minute): the solver runs 10 sub-steps per frame.
+"""
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from ship_sim import Config, Simulation
+from ship_sim.ocean import dispersion
+from ship_sim.ocean.surface import OceanSurface
+from ship_sim.seakeeping import database, frequency
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+AMPLITUDE = 0.5
+#: Head-sea periods (s) around the heave and pitch resonances (6.7 s, 6.6 s).
+PERIODS = (6.0, 8.0, 11.0)
+FAST = {'solver.substeps': 10, 'control.mode': 'force', 'pid.enabled': False,
+        'pid.heading.enabled': False, 'damping.linear': 0.0, 'damping.angular': 0.0,
+        'hydrodynamics.model': 'linear'}
+
+
+@pytest.fixture(scope='module')
+def cargo():
+    config = Config.load([str(ROOT / 'config' / 'cargo.yaml')], []).replace(FAST)
+    db, sentence = database.find(config)
+    if db is None:
+        pytest.fail(sentence)
+    return config, db
+
+
+def head_sea(config, period):
+    """One wave of AMPLITUDE travelling to -x, one wavelength per patch."""
+    omega = 2.0 * math.pi / period
+    g = config['gravity']
+    k = float(dispersion.wavenumber(omega, 0.0, g))
+    n = 16
+    ocean = OceanSurface(Config({'ocean.spectrum': 'flat', 'ocean.grid_size': n,
+                                 'ocean.patch_size': 2.0 * math.pi / k, 'gravity': g}))
+    h0 = np.zeros((n, n), complex)
+    h0[0, n - 1] = AMPLITUDE / 2.0          # kx = -k: the travelling mode a cos(-k x - w t)
+    return ocean.with_amplitudes(h0)
+
+
+def _pitch(q):
+    x, y, z, w = q
+    return math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+
+
+def _roll(q):
+    x, y, z, w = q
+    return math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+
+
+def steady_amplitudes(config, period):
+    """Heave (m/m) and pitch (rad/m) amplitudes over the last three periods."""
+    sim = Simulation(config, ocean=head_sea(config, period))
+    assert sim.hydrodynamics_note == ''
+    ramp = 2.0 * period
+    sim.hydrodynamics.excitation.ramp_time = ramp
+    duration = ramp + 60.0 + 3.0 * period
+    rows = []
+    for _ in range(int(duration * sim.frame_rate)):
+        state = sim.step()
+        rows.append((state.time, state.position[2], _pitch(state.orientation)))
+    rows = np.array(rows)
+    last = rows[rows[:, 0] >= duration - 3.0 * period]
+    omega = 2.0 * math.pi / period
+    basis = np.stack([np.ones(len(last)), np.cos(omega * last[:, 0]),
+                      np.sin(omega * last[:, 0])], axis=1)
+    out = []
+    for column in (1, 2):
+        coef, *_ = np.linalg.lstsq(basis, last[:, column], rcond=None)
+        out.append(math.hypot(coef[1], coef[2]) / AMPLITUDE)
+    return out
+
+
+@pytest.mark.parametrize('period', PERIODS)
+def test_heave_and_pitch_raos_match_the_database(cargo, period):
+    config, db = cargo
+    dense = 2.0 * math.pi / np.linspace(4.0, 15.0, 120)
+    peaks = np.array([np.abs(frequency.rao(db, w, math.pi))[[2, 4]] for w in dense]).max(axis=0)
+    expected = np.abs(frequency.rao(db, 2.0 * math.pi / period, math.pi))[[2, 4]]
+    measured = steady_amplitudes(config, period)
+    compared = 0
+    for mode, (value, target, peak) in enumerate(zip(measured, expected, peaks)):
+        if target > 0.1 * peak:
+            compared += 1
+            assert value == pytest.approx(target, rel=0.10), (('heave', 'pitch')[mode], period)
+    assert compared > 0
+
+
+def test_free_roll_decay_has_the_natural_roll_period(cargo):
+    config, db = cargo
+    calm = config.replace({'ocean.spectrum': 'flat'})
+    rest = Simulation(calm).state                     # the calm-water equilibrium
+    # released from a 3 degree heel at the equilibrium's height and trim
+    sim = Simulation(calm.replace({
+        'ship.start_at_equilibrium': False,
+        'ship.initial_position': [0.0, 0.0, float(rest.position[2])],
+        'ship.initial_orientation': [math.radians(3.0), _pitch(rest.orientation), 0.0]}))
+    assert sim.hydrodynamics_note == ''
+    expected = frequency.natural_periods(db)['roll']
+    times, roll = [], []
+    for _ in range(int(4.5 * expected * sim.frame_rate)):
+        state = sim.step()
+        times.append(state.time)
+        roll.append(_roll(state.orientation))
+    times, roll = np.array(times), np.array(roll) - np.mean(roll)
+    crossings = times[1:][(roll[:-1] < 0.0) & (roll[1:] >= 0.0)]
+    assert len(crossings) >= 3
+    period = float(np.mean(np.diff(crossings)))
+    assert period == pytest.approx(expected, rel=0.03)
