@@ -18,7 +18,14 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
 - side by side, best of two chunks each: the kernel with the centroid rule, with waterline
   clipping (``hydrostatics.waterline`` level, the default, and corners) and the ocean at
   ``ocean.precision`` float32 and float64, with their ratios (each simulation with an ocean
-  of its own: a shared one would be computed once for all of them).
+  of its own: a shared one would be computed once for all of them);
+- ``hydrodynamics.model: linear`` on the cargo: the radiation memory, the linear kick and the
+  excitation sum per frame, each as a fraction of the thesis' frame, side by side
+  (:func:`_seakeeping_cost`; target radiation + excitation <= 10 %);
+- ``solver.precision`` float32 against float64, timed alternately, for the centroid rule and
+  the level waterline: the ratio, triangle evaluations per second and the whole step's
+  real-time factor (:func:`_precision_rows`; targets torus >= 30x, cargo >= 3x, >= 4e8
+  evaluations/s, level <= 1.3 x centroid).
 
 Targets: torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
 """
@@ -51,6 +58,13 @@ CHUNKS = 4
 SPEEDUP_TARGET = 30.0
 #: Waterline clipping (level) against the centroid rule on the cargo hull (issue 10).
 CLIPPED_TARGET = 1.3
+#: solver.precision float32 (issue 10): whole-step real time, triangle evaluations/s.
+PRECISION_TARGETS = {'builtin:torus': 30.0, 'builtin:cargo': 3.0}
+EVALUATIONS_TARGET = 4e8
+PRECISION_ROUNDS = 3
+PRECISION_METHODS = {'centroid': {'hydrostatics.method': 'centroid'},
+                     'level': {'hydrostatics.method': 'clipped',
+                               'hydrostatics.waterline': 'level'}}
 
 
 class NumpyStep:
@@ -234,36 +248,143 @@ def _measure(config: Config, mesh: str, frames: int, numpy_steps: int) -> dict:
     }
 
 
-def _kernel_seconds(sim: Simulation, frames: int) -> float:
-    """Least disturbed CPU seconds per frame of ``sim`` without the ocean FFT."""
-    sim.step(1)
-    return min(total - ocean for total, ocean in
-               (_timed_frames(sim, frames) for _ in range(CHUNKS))) / frames
+class _FrameReplay:
+    """One frame of the compiled kernel replayed from a fixed state of ``sim`` (same start,
+    same excitation each time), optionally without the radiation states (their count set to
+    0) or with the thesis' kick instead of the linear one on the same still-water mesh
+    integral: the terms' costs side by side, not from runs whose motions differ."""
+
+    def __init__(self, sim: Simulation, variant: str) -> None:
+        from ship_sim.dynamics import layout
+        self.sim = sim
+        self.t0 = sim.frame / sim.frame_rate
+        t1 = self.t0 + 1.0 / sim.frame_rate
+        params = sim._params.copy()
+        params[layout.P_GRID_T0] = self.t0
+        params[layout.P_GRID_T1] = t1
+        sim.hydrodynamics.set_excitation(params, sim._state, sim._axes, sim._bow, self.t0, t1)
+        self.modes = sim._modes.copy()
+        self.state = sim._state.copy()
+        if variant == 'no_radiation':
+            params[layout.PARAM_SIZE + layout.H_N_STATES] = 0.0
+        elif variant == 'thesis_kick':
+            params = params[:layout.PARAM_SIZE].copy()
+            self.state = self.state[:layout.STATE_SIZE].copy()
+            self.modes[layout.M_HYDRODYNAMICS] = layout.HYDRODYNAMICS_THESIS
+        self.params = params
+        self.calm = np.zeros((1, 1))
+        self.out = np.zeros(layout.OUT_SIZE)
+        self.time_index = layout.S_TIME
+
+    def seconds(self, frames: int) -> float:
+        """CPU seconds per frame of ``frames`` replays."""
+        from ship_sim.dynamics import kernel
+        sim = self.sim
+        calm = self.calm
+        begin = _cpu()
+        for _ in range(frames):
+            state = self.state.copy()
+            state[self.time_index] = self.t0
+            kernel.advance_frame(state, sim._tri, sim._verts, self.params, self.modes,
+                                 sim._drift_coef, sim._kick_coef, sim._key_times,
+                                 sim._key_pos, calm, calm, calm, calm, self.out)
+        return (_cpu() - begin) / frames
 
 
 def _seakeeping_cost(config: Config, quick: bool) -> str:
-    """Radiation + excitation of hydrodynamics.model linear on the cargo: its frame minus the
-    same still-water frame of the thesis' model, as a fraction of the thesis' wavy frame."""
+    """The terms of hydrodynamics.model linear on the cargo, per frame, as fractions of the
+    thesis' frame (the whole wavy step, ocean included), measured side by side in
+    interleaved rounds (best of each): the radiation memory (the kernel's frame with its
+    states less the same frame without), the linear kick (added mass, Hermite excitation,
+    roll damping: that frame less the thesis' kick on the same still-water integral) and the
+    excitation sum over the sea's components (its one compiled call per frame)."""
     cfg = config.replace({**THESIS, 'ship.mesh': 'builtin:cargo'})
     hull = load_hull(cfg)
     linear = Simulation(cfg.replace({'hydrodynamics.model': 'linear'}), hull=hull)
     if linear.hydrodynamics_note:
         return f'seakeeping (linear): not measured, {linear.hydrodynamics_note}'
-    frames = 4 if quick else 20
-    linear_s = _kernel_seconds(linear, frames)
-    still_s = _kernel_seconds(Simulation(cfg.replace({'ocean.spectrum': 'flat'}), hull=hull),
-                              frames)
+    frames, rounds = (1, 2) if quick else (4, 2 * CHUNKS)
+    linear.step(4 if quick else 40)                  # the ship under way in the waves
+    replays = {name: _FrameReplay(linear, name)
+               for name in ('linear', 'no_radiation', 'thesis_kick')}
+    hydro = linear.hydrodynamics
+    excitation = hydro.excitation
+    state = linear.state
     wavy = Simulation(cfg, hull=hull)
     wavy.step(1)
-    wavy_s = min(_timed_frames(wavy, frames)[0] for _ in range(CHUNKS)) / frames
-    cost = linear_s - still_s
-    ratio = cost / wavy_s
-    return (f'seakeeping (linear, builtin:cargo, {linear.hydrodynamics.state_count} radiation '
-            f'states, {linear.hydrodynamics.excitation.amplitude.size} wave components): '
-            f'radiation + excitation {1e3 * cost:.2f} ms per frame = {100 * ratio:.1f} % of '
-            f'the thesis frame ({1e3 * wavy_s:.2f} ms; target <= '
+    best = {name: float('inf') for name in (*replays, 'excitation', 'thesis')}
+    for _ in range(rounds):
+        for name, replay in replays.items():
+            best[name] = min(best[name], replay.seconds(frames))
+        begin = _cpu()
+        for _ in range(10 * frames):
+            excitation.frame_ends(linear.time, linear.time + 0.05, state.position[0],
+                                  state.position[1], 0.1, 1.0, 0.0)
+        best['excitation'] = min(best['excitation'], (_cpu() - begin) / (10 * frames))
+        best['thesis'] = min(best['thesis'], _timed_frames(wavy, frames)[0] / frames)
+    frame = best['thesis']
+    terms = {'radiation memory': best['linear'] - best['no_radiation'],
+             'linear kick': best['no_radiation'] - best['thesis_kick'],
+             'excitation sum': best['excitation']}
+    total = sum(terms.values())
+    ratio = total / frame
+    parts = '; '.join(f'{name} {1e3 * value:.2f} ms = {100 * value / frame:.1f} %'
+                      for name, value in terms.items())
+    return (f'seakeeping (linear, builtin:cargo, {hydro.state_count} radiation states, '
+            f'{excitation.amplitude.size} wave components), per frame as a fraction of the '
+            f'thesis frame ({1e3 * frame:.2f} ms, side by side): {parts}; radiation + '
+            f'excitation {1e3 * total:.2f} ms = {100 * ratio:.1f} % (target <= '
             f'{100 * SEAKEEPING_TARGET:.0f} %: '
             f"{'met' if ratio <= SEAKEEPING_TARGET else 'NOT met'})")
+
+
+def _precision_rows(config: Config, quick: bool) -> None:
+    """Print ``solver.precision`` float32 against float64 side by side (issue 10's targets).
+
+    Per hull and force method (centroid rule, level waterline) the kernel's ms per frame at
+    both precisions, timed alternately (best of PRECISION_ROUNDS rounds of a short chunk, so
+    that both see the same machine load), their ratio, the float32 triangle evaluations per
+    second and the whole step's real-time factor (float32 kernel + the ocean's grids).
+    """
+    frames = {'builtin:torus': 10 if quick else 40, 'builtin:cargo': 2 if quick else 8}
+    print('solver.precision side by side (kernel ms per frame, best of '
+          f'{PRECISION_ROUNDS} alternating rounds; evaluations: triangles x force passes):')
+    print(f"{'hull':<15}{'method':<10}{'f64 ms':>8}{'f32 ms':>8}{'f64/f32':>8}"
+          f"{'f64 evals/s':>13}{'f32 evals/s':>13}{'RT x f32':>9}")
+    lines = []
+    for mesh in HULLS:
+        cfg = config.replace({**THESIS, 'ship.mesh': mesh})
+        hull = load_hull(cfg)
+        per_frame = (cfg['solver.substeps'] * integrators.force_evaluations_per_step(
+            cfg['solver.method']) + 1) * len(hull.faces)
+        kernel_ms = {}
+        for method in PRECISION_METHODS:
+            best = {}
+            for _ in range(PRECISION_ROUNDS):
+                for precision in ('float64', 'float32'):
+                    run_cfg = cfg.replace({**PRECISION_METHODS[method],
+                                           'solver.precision': precision})
+                    ms, ocean_ms = _kernel_ms(run_cfg, hull, frames[mesh], repeats=1)
+                    if ms < best.get(precision, (float('inf'), 0.0))[0]:
+                        best[precision] = (ms, ocean_ms)
+            (ms64, _), (ms32, ocean_ms) = best['float64'], best['float32']
+            kernel_ms[method] = (ms64, ms32)
+            rtf = 1e3 / (THESIS['solver.frame_rate'] * (ms32 + ocean_ms))
+            print(f'{mesh:<15}{method:<10}{ms64:>8.2f}{ms32:>8.2f}{ms64 / ms32:>8.2f}'
+                  f'{per_frame / (1e-3 * ms64):>13.3e}{per_frame / (1e-3 * ms32):>13.3e}'
+                  f'{rtf:>9.2f}')
+            if method == 'centroid':
+                rate = per_frame / (1e-3 * ms32)
+                lines.append(f'{mesh}: float32 whole step x{rtf:.2f} real time (target '
+                             f'{PRECISION_TARGETS[mesh]:g}: '
+                             f"{'met' if rtf >= PRECISION_TARGETS[mesh] else 'NOT met'}), "
+                             f'{rate:.3g} evaluations/s (target {EVALUATIONS_TARGET:g}: '
+                             f"{'met' if rate >= EVALUATIONS_TARGET else 'NOT met'})")
+        ratio = kernel_ms['level'][1] / kernel_ms['centroid'][1]
+        lines.append(f'{mesh}: float32 level waterline / centroid rule x{ratio:.2f} (target <= '
+                     f"{CLIPPED_TARGET:g}: {'met' if ratio <= CLIPPED_TARGET else 'NOT met'})")
+    for line in lines:
+        print(line)
 
 
 def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
@@ -300,6 +421,7 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     print(f'(clipped: hydrostatics.waterline level, target <= {CLIPPED_TARGET:g} x the '
           'centroid rule on the cargo hull; corners: the surface sampled at every corner; '
           'ocean f32/f64: ocean.precision)')
+    _precision_rows(config, quick)
     for row in rows:
         target = TARGETS[row['mesh']]
         print(f"{row['mesh']}: real time x{row['rtf']:.2f} whole step "

@@ -233,6 +233,7 @@ class Simulation:
         modes[layout.M_TRAJECTORY] = 1 if ctl.use_trajectory else 0
         modes[layout.M_FIXED_VELOCITY] = 1 if ctl.fixed_velocity else 0
         modes[layout.M_VESSEL] = 0 if self.vessel is None else 1
+        modes[layout.M_PRECISION] = layout.PRECISIONS[cfg['solver.precision']]
         if self._hydro is not None:     # Cummins (ship_sim/dynamics/kernel/radiation.py)
             self._params = self._hydro.extend_params(p, cfg, self._axes, mass, self._moments,
                                                      self._kick_coef)

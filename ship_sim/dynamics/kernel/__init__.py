@@ -7,7 +7,8 @@ One module per concern:
 - :mod:`~ship_sim.dynamics.kernel.rigid`: rigid-body flows and rotations (drift 2.8/2.10, the
   free rigid body of the ``momentum`` mode, the kick's velocity change 2.5/2.9);
 - :mod:`~ship_sim.dynamics.kernel.forces`: the hydrostatic load over the triangle table
-  (thesis 2.19, waterline clipping), :func:`hydrostatic_world`;
+  (thesis 2.19, waterline clipping), :func:`hydrostatic_world`; in float32, two phases per
+  block of triangles, for ``solver.precision: float32``;
 - :mod:`~ship_sim.dynamics.kernel.window`: the ocean window under the hull and the surface
   height there (the sampler itself is :mod:`ship_sim.ocean.sampler`);
 - :mod:`~ship_sim.dynamics.kernel.terms`: PID, heading controller and damping terms;

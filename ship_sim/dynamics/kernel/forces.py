@@ -17,6 +17,9 @@ be wet, and the remaining dry ones are skipped before sampling.
 The triangle sums are compiled with reassociation and fused multiply-add allowed
 (``_SUM_FASTMATH``); the per-triangle steps are ``inline='always'`` functions, so they are
 compiled as part of :func:`hydrostatic_body` with its flags.
+
+``solver.precision: float32``: the same load summed in float32, two phases per block of
+triangles (:func:`single_body`, :func:`evaluate_at_precision`; the section at the end).
 """
 from __future__ import annotations
 
@@ -28,12 +31,14 @@ import numpy as np
 from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in_window,
                                              setup_window, surface_height, window_height)
-from ship_sim.dynamics.layout import (HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
+from ship_sim.dynamics.layout import (F_AM, F_AN, F_AREA, F_LEVEL_MOMENT, F_R, F_RADIUS,
+                                      HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
                                       L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
-                                      O_FORCE, O_TORQUE, O_WET_AREA, P_CELL, P_DENSITY,
-                                      P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX, S_POS,
-                                      S_TIME, T_AM, T_AN, T_AREA, T_KEY_CENTROID, T_KEY_LOWEST,
-                                      T_N, T_R, T_RADIUS, V_CORNER0, V_CORNER1, V_CORNER2,
+                                      M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
+                                      P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP,
+                                      P_ZMAX, PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS,
+                                      T_AM, T_AN, T_AREA, T_KEY_CENTROID, T_KEY_LOWEST, T_N,
+                                      T_R, T_RADIUS, V_CORNER0, V_CORNER1, V_CORNER2,
                                       V_LEVEL_MOMENT, V_LEVEL_MOMENT_SUM, V_RADIUS_PREFIX,
                                       W_I0, W_J0, W_NX, W_NY, W_USE, W_ZMAX, W_ZMIN,
                                       WIN_INFO_SIZE)
@@ -79,6 +84,14 @@ def _to_world(pose, rx, ry, rz):
     return (px + r00 * rx + r01 * ry + r02 * rz,
             py + r10 * rx + r11 * ry + r12 * rz,
             pz + r20 * rx + r21 * ry + r22 * rz)
+
+
+@njit(cache=True, inline='always')
+def _corners(verts, a):
+    """Row a's three corners (principal frame, relative to the COM): 9 coordinates."""
+    return (verts[a, V_CORNER0], verts[a, V_CORNER0 + 1], verts[a, V_CORNER0 + 2],
+            verts[a, V_CORNER1], verts[a, V_CORNER1 + 1], verts[a, V_CORNER1 + 2],
+            verts[a, V_CORNER2], verts[a, V_CORNER2 + 1], verts[a, V_CORNER2 + 2])
 
 
 # --- centroid rule (thesis 2.19) ------------------------------------------------------------
@@ -211,15 +224,7 @@ def _clipped_sums(acc, tri, verts, n_tri, pose, sea, zmax_in, zmax_out, flat, wi
         inside = (u >= reach and v >= reach and u < nxm1 - reach and v < nym1 - reach)
         if z - radius >= (zmax_in if inside else zmax_out):
             continue                # certainly dry: its lowest point is above every wave
-        u0x = verts[a, V_CORNER0]
-        u0y = verts[a, V_CORNER0 + 1]
-        u0z = verts[a, V_CORNER0 + 2]
-        u1x = verts[a, V_CORNER1]
-        u1y = verts[a, V_CORNER1 + 1]
-        u1z = verts[a, V_CORNER1 + 2]
-        u2x = verts[a, V_CORNER2]
-        u2y = verts[a, V_CORNER2 + 1]
-        u2z = verts[a, V_CORNER2 + 2]
+        u0x, u0y, u0z, u1x, u1y, u1z, u2x, u2y, u2z = _corners(verts, a)
         x0, y0, z0 = _to_world(pose, u0x, u0y, u0z)
         x1, y1, z1 = _to_world(pose, u1x, u1y, u1z)
         x2, y2, z2 = _to_world(pose, u2x, u2y, u2z)
@@ -263,7 +268,7 @@ def _clipped_sums(acc, tri, verts, n_tri, pose, sea, zmax_in, zmax_out, flat, wi
 # sum V_LEVEL_MOMENT_SUM.
 
 @njit(cache=True, inline='always')
-def _corner_piece(tri, verts, a, dc, upx, upy, upz):
+def corner_piece(tri, verts, a, dc, upx, upy, upz):
     """The corner piece of row a cut by the level plane at centroid depth dc.
 
     The corner whose side of the plane differs from the other two ("odd") and the two edge
@@ -274,15 +279,7 @@ def _corner_piece(tri, verts, a, dc, upx, upy, upz):
     corner or every corner is wet.
     """
     hc = upx * tri[a, T_R] + upy * tri[a, T_R + 1] + upz * tri[a, T_R + 2]
-    v0x = verts[a, V_CORNER0]
-    v0y = verts[a, V_CORNER0 + 1]
-    v0z = verts[a, V_CORNER0 + 2]
-    v1x = verts[a, V_CORNER1]
-    v1y = verts[a, V_CORNER1 + 1]
-    v1z = verts[a, V_CORNER1 + 2]
-    v2x = verts[a, V_CORNER2]
-    v2y = verts[a, V_CORNER2 + 1]
-    v2z = verts[a, V_CORNER2 + 2]
+    v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z = _corners(verts, a)
     d0 = dc - (upx * v0x + upy * v0y + upz * v0z - hc)     # corner depths on the plane
     d1 = dc - (upx * v1x + upy * v1y + upz * v1z - hc)
     d2 = dc - (upx * v2x + upy * v2y + upz * v2z - hc)
@@ -311,6 +308,35 @@ def _corner_piece(tri, verts, a, dc, upx, upy, upz):
             s * (4.0 * v0x + t1 * (v1x - v0x) + t2 * (v2x - v0x)),
             s * (4.0 * v0y + t1 * (v1y - v0y) + t2 * (v2y - v0y)),
             s * (4.0 * v0z + t1 * (v1z - v0z) + t2 * (v2z - v0z)), piece, float(count))
+
+
+@njit(cache=True, inline='always')
+def add_whole(tri, a, d, fx, fy, fz, mx, my, mz, wet):
+    """Add fully wet row a at centroid depth d: d A n, d A (r x n) and its area A."""
+    return (fx + d * tri[a, T_AN], fy + d * tri[a, T_AN + 1], fz + d * tri[a, T_AN + 2],
+            mx + d * tri[a, T_AM], my + d * tri[a, T_AM + 1], mz + d * tri[a, T_AM + 2],
+            wet + tri[a, T_AREA])
+
+
+@njit(cache=True, inline='always')
+def add_level_moment(verts, a, k0, k1, k2, k3, k4, k5, k6, k7, k8):
+    """Add row a's [n]x M (the fully wet triangle's torque term, applied to up later)."""
+    m = V_LEVEL_MOMENT
+    return (k0 + verts[a, m], k1 + verts[a, m + 1], k2 + verts[a, m + 2],
+            k3 + verts[a, m + 3], k4 + verts[a, m + 4], k5 + verts[a, m + 5],
+            k6 + verts[a, m + 6], k7 + verts[a, m + 7], k8 + verts[a, m + 8])
+
+
+@njit(cache=True, inline='always')
+def add_corner_piece(tri, a, sign, pf, pmx, pmy, pmz, piece, fx, fy, fz, mx, my, mz, wet):
+    """Add (sign +1) or take away (-1) row a's corner piece (:func:`corner_piece`): its
+    int d n dA and (int r d dA) x n."""
+    nx = tri[a, T_N]
+    ny = tri[a, T_N + 1]
+    nz = tri[a, T_N + 2]
+    return (fx + sign * pf * nx, fy + sign * pf * ny, fz + sign * pf * nz,
+            mx + sign * (pmy * nz - pmz * ny), my + sign * (pmz * nx - pmx * nz),
+            mz + sign * (pmx * ny - pmy * nx), wet + sign * piece)
 
 
 @njit(cache=True, inline='always')
@@ -375,13 +401,7 @@ def _level_sums(acc, tri, verts, n_wet, n_tri, pose, sea, zmax_in, zmax_out, fla
             d += window_height(win, x * inv_cell - j0, y * inv_cell - i0)
         elif not flat:
             d += surface_height(win, view, eta0, rate0, eta1, rate1, basis, x, y)
-        wet += tri[a, T_AREA]
-        fx += d * tri[a, T_AN]
-        fy += d * tri[a, T_AN + 1]
-        fz += d * tri[a, T_AN + 2]
-        mx += d * tri[a, T_AM]
-        my += d * tri[a, T_AM + 1]
-        mz += d * tri[a, T_AM + 2]
+        fx, fy, fz, mx, my, mz, wet = add_whole(tri, a, d, fx, fy, fz, mx, my, mz, wet)
     if n_wet > 0:                   # their [n]x M, summed in advance
         last = n_wet - 1
         k0 = verts[last, V_LEVEL_MOMENT_SUM]
@@ -415,37 +435,16 @@ def _level_sums(acc, tri, verts, n_wet, n_tri, pose, sea, zmax_in, zmax_out, fla
             if d <= -radius:
                 continue            # dry
             # the plane crosses the triangle (or nearly): the corner piece
-            sign, pf, pmx, pmy, pmz, piece, count = _corner_piece(tri, verts, a, d, upx, upy,
-                                                                  upz)
+            sign, pf, pmx, pmy, pmz, piece, count = corner_piece(tri, verts, a, d, upx, upy,
+                                                                 upz)
             whole = count >= 2.0    # two or three wet corners: the whole triangle, minus
             if sign != 0.0:         # the dry corner piece for two
-                nx = tri[a, T_N]
-                ny = tri[a, T_N + 1]
-                nz = tri[a, T_N + 2]
-                wet += sign * piece
-                fx += sign * pf * nx
-                fy += sign * pf * ny
-                fz += sign * pf * nz
-                mx += sign * (pmy * nz - pmz * ny)
-                my += sign * (pmz * nx - pmx * nz)
-                mz += sign * (pmx * ny - pmy * nx)
+                fx, fy, fz, mx, my, mz, wet = add_corner_piece(
+                    tri, a, sign, pf, pmx, pmy, pmz, piece, fx, fy, fz, mx, my, mz, wet)
         if whole:
-            wet += tri[a, T_AREA]
-            fx += d * tri[a, T_AN]
-            fy += d * tri[a, T_AN + 1]
-            fz += d * tri[a, T_AN + 2]
-            mx += d * tri[a, T_AM]
-            my += d * tri[a, T_AM + 1]
-            mz += d * tri[a, T_AM + 2]
-            k0 += verts[a, V_LEVEL_MOMENT]
-            k1 += verts[a, V_LEVEL_MOMENT + 1]
-            k2 += verts[a, V_LEVEL_MOMENT + 2]
-            k3 += verts[a, V_LEVEL_MOMENT + 3]
-            k4 += verts[a, V_LEVEL_MOMENT + 4]
-            k5 += verts[a, V_LEVEL_MOMENT + 5]
-            k6 += verts[a, V_LEVEL_MOMENT + 6]
-            k7 += verts[a, V_LEVEL_MOMENT + 7]
-            k8 += verts[a, V_LEVEL_MOMENT + 8]
+            fx, fy, fz, mx, my, mz, wet = add_whole(tri, a, d, fx, fy, fz, mx, my, mz, wet)
+            k0, k1, k2, k3, k4, k5, k6, k7, k8 = add_level_moment(verts, a, k0, k1, k2, k3,
+                                                                  k4, k5, k6, k7, k8)
     acc[L_FORCE] += fx
     acc[L_FORCE + 1] += fy
     acc[L_FORCE + 2] += fz
@@ -559,3 +558,352 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
     report_load(rot, acc, out)
+
+# --- the float32 two-phase sums (solver.precision: float32) -------------------------------
+#
+# The same load (the centroid rule and the 'level' waterline) over a float32 structure-of-
+# arrays copy of the triangle table (ship_sim/dynamics/layout.py: SINGLE), block by block of
+# BLOCK triangles: (1) a branch-free, SIMD-friendly pass computes each centroid's offset R r
+# from the COM, its cell and bilinear fractions in the frame's ocean window and its depth
+# below the still surface, into small local arrays; (2) a second pass gathers the four window
+# heights of each cell, blends them and accumulates d A n, d A (r x n) and the wetted area
+# (the level waterline also the fully wet rows' [n]x M, and it lists the rows the waterline
+# crosses, clipped afterwards in float64 by corner_piece at their float32 depth).  float32:
+# the offsets from the COM (never world coordinates, so the rounding does not grow with the
+# distance from the origin), the window's heights and each block's sums; float64: the pose,
+# the sums over the blocks, rho g and the rigid state.  They need the whole hull inside the
+# frame's filled window (or a flat sea); else, and for the 'corners' waterline, the float64
+# sums run (evaluate_at_precision).
+
+
+#: Triangles per block: the local arrays of phase 1 stay in the L1 cache.
+BLOCK = 128
+#: Rows of the float32 scratch of a block: fractions ax, ay, depth, the cut rows' depths.
+_AX, _AY, _DEPTH, _CUT_DEPTH = 0, 1, 2, 3
+#: Rows of the int32 scratch of a block: window cell, the cut rows' indices.
+_CELL, _CUT_ROW = 0, 1
+
+
+@njit(cache=True)
+def single_workspace(tri, verts, modes, win):
+    """The float32 work arrays of a frame: (table, window, float32 scratch, int32 scratch).
+
+    Empty (0 rows) when the frame runs the float64 sums (``solver.precision`` float64 or the
+    'corners' waterline).  The table is :data:`ship_sim.dynamics.layout.SINGLE`: one float32
+    row per field column, one column per triangle.
+    """
+    if modes[M_PRECISION] != PRECISION_FLOAT32 or modes[M_HYDRO] == HYDRO_CLIPPED:
+        return (np.empty((0, 0), dtype=np.float32), np.empty(0, dtype=np.float32),
+                np.empty((0, 0), dtype=np.float32), np.empty((0, 0), dtype=np.int32))
+    n = tri.shape[0]
+    table = np.empty((SINGLE_ROWS, n), dtype=np.float32)
+    for a in range(n):
+        for k in range(3):
+            table[F_R + k, a] = tri[a, T_R + k]
+            table[F_AN + k, a] = tri[a, T_AN + k]
+            table[F_AM + k, a] = tri[a, T_AM + k]
+        table[F_AREA, a] = tri[a, T_AREA]
+        table[F_RADIUS, a] = tri[a, T_RADIUS]
+        for k in range(9):
+            table[F_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
+    return (table, np.zeros(win.size, dtype=np.float32),
+            np.zeros((4, BLOCK), dtype=np.float32), np.zeros((2, BLOCK), dtype=np.int32))
+
+
+@njit(cache=True, inline='always')
+def _place(table, start, stop, rot32, u0, v0, base, inv_cell, nx, last_j, last_i, sampled,
+           scratch, cells):
+    """Phase 1, branch-free: depth below the still surface and window cell of rows
+    [start, stop) (``sampled``, a constant at each call: a wavy sea).
+
+    Every array is a 1-D view (a row of the table for the block): numba's 2-D indexing
+    keeps LLVM from vectorising these loops.
+    """
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot32
+    zero = np.int32(0)
+    rx = table[F_R, start:stop]
+    ry = table[F_R + 1, start:stop]
+    rz = table[F_R + 2, start:stop]
+    depth = scratch[_DEPTH]
+    for k in range(stop - start):
+        depth[k] = base - (r20 * rx[k] + r21 * ry[k] + r22 * rz[k])
+    if sampled:
+        ax = scratch[_AX]
+        ay = scratch[_AY]
+        cell = cells[_CELL]
+        for k in range(stop - start):
+            u = u0 + (r00 * rx[k] + r01 * ry[k] + r02 * rz[k]) * inv_cell
+            v = v0 + (r10 * rx[k] + r11 * ry[k] + r12 * rz[k]) * inv_cell
+            # clamped: a centroid on the window's last edge after float32 rounding
+            j = min(max(np.int32(u), zero), last_j)
+            i = min(max(np.int32(v), zero), last_i)
+            ax[k] = u - np.float32(j)
+            ay[k] = v - np.float32(i)
+            cell[k] = i * nx + j
+
+
+@njit(cache=True, inline='always')
+def _heights(win32, start, stop, nx, sampled, scratch, cells):
+    """Phase 2a: add the bilinear window height (gathered) to the block's depths."""
+    if not sampled:
+        return
+    one = np.float32(1.0)
+    depth = scratch[_DEPTH]
+    ax = scratch[_AX]
+    ay = scratch[_AY]
+    cell = cells[_CELL]
+    right = np.uint64(1)                          # unsigned: no negative-index wrap-around
+    down = np.uint64(nx)
+    for k in range(stop - start):
+        c = np.uint64(cell[k])
+        bx = ax[k]
+        by = ay[k]
+        depth[k] += ((one - by) * ((one - bx) * win32[c] + bx * win32[c + right])
+                     + by * ((one - bx) * win32[c + down] + bx * win32[c + down + right]))
+
+
+@njit(cache=True, inline='always')
+def _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell, nx, last_j, last_i,
+                  flat, scratch, cells):
+    """Phases 1 and 2a: the depths of rows [start, stop) (with the window heights on waves)."""
+    if flat:
+        _place(table, start, stop, rot32, u0, v0, base, inv_cell, nx, last_j, last_i, False,
+               scratch, cells)
+    else:
+        _place(table, start, stop, rot32, u0, v0, base, inv_cell, nx, last_j, last_i, True,
+               scratch, cells)
+        _heights(win32, start, stop, nx, True, scratch, cells)
+
+
+@njit(cache=True, inline='always')
+def _centroid_block(table, start, stop, clamp, scratch):
+    """Phase 2b of the centroid rule (2.19) over rows [start, stop): float32 block sums of
+    max(d, 0) A n, max(d, 0) A (r x n) and the wet area (``clamp`` False, a constant at each
+    call: rows certainly wet, d A n, d A (r x n) and A)."""
+    zero = np.float32(0.0)
+    fx = fy = fz = mx = my = mz = wet = zero
+    depth = scratch[_DEPTH]
+    area = table[F_AREA, start:stop]
+    anx = table[F_AN, start:stop]
+    any_ = table[F_AN + 1, start:stop]
+    anz = table[F_AN + 2, start:stop]
+    amx = table[F_AM, start:stop]
+    amy = table[F_AM + 1, start:stop]
+    amz = table[F_AM + 2, start:stop]
+    for k in range(stop - start):
+        d = depth[k]
+        if clamp:
+            wet += area[k] if d > zero else zero
+            d = d if d > zero else zero
+        else:
+            wet += area[k]
+        fx += d * anx[k]
+        fy += d * any_[k]
+        fz += d * anz[k]
+        mx += d * amx[k]
+        my += d * amy[k]
+        mz += d * amz[k]
+    return fx, fy, fz, mx, my, mz, wet
+
+
+@njit(cache=True, inline='always')
+def _level_block(table, start, stop, scratch, cells):
+    """Phase 2b of the level waterline over rows [start, stop): float32 block sums over the
+    fully wet rows (d >= radius) of d A n, d A (r x n), A and [n]x M; the rows the waterline
+    may cross are listed in the scratch.  Returns the 16 sums and how many rows were listed."""
+    zero = np.float32(0.0)
+    one = np.float32(1.0)
+    fx = fy = fz = mx = my = mz = wet = zero
+    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = zero
+    depth = scratch[_DEPTH]
+    radius = table[F_RADIUS, start:stop]
+    area = table[F_AREA, start:stop]
+    anx = table[F_AN, start:stop]
+    any_ = table[F_AN + 1, start:stop]
+    anz = table[F_AN + 2, start:stop]
+    amx = table[F_AM, start:stop]
+    amy = table[F_AM + 1, start:stop]
+    amz = table[F_AM + 2, start:stop]
+    m = F_LEVEL_MOMENT
+    m0 = table[m, start:stop]
+    m1 = table[m + 1, start:stop]
+    m2 = table[m + 2, start:stop]
+    m3 = table[m + 3, start:stop]
+    m4 = table[m + 4, start:stop]
+    m5 = table[m + 5, start:stop]
+    m6 = table[m + 6, start:stop]
+    m7 = table[m + 7, start:stop]
+    m8 = table[m + 8, start:stop]
+    for k in range(stop - start):
+        d = depth[k]
+        s = one if d >= radius[k] else zero
+        sd = s * d
+        wet += s * area[k]
+        fx += sd * anx[k]
+        fy += sd * any_[k]
+        fz += sd * anz[k]
+        mx += sd * amx[k]
+        my += sd * amy[k]
+        mz += sd * amz[k]
+        k0 += s * m0[k]
+        k1 += s * m1[k]
+        k2 += s * m2[k]
+        k3 += s * m3[k]
+        k4 += s * m4[k]
+        k5 += s * m5[k]
+        k6 += s * m6[k]
+        k7 += s * m7[k]
+        k8 += s * m8[k]
+    # the rows the waterline may cross (neither certainly wet nor dry): listed, a few a block
+    cut = 0
+    cut_row = cells[_CUT_ROW]
+    cut_depth = scratch[_CUT_DEPTH]
+    for k in range(stop - start):
+        d = depth[k]
+        if -radius[k] < d < radius[k]:
+            cut_row[cut] = start + k
+            cut_depth[cut] = d
+            cut += 1
+    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8, cut
+
+
+@njit(cache=True, fastmath=_SUM_FASTMATH)
+def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, params, modes,
+                winfo, acc):
+    """The pressure load at pose (rot, p) in float32 (body frame, into acc as
+    :func:`hydrostatic_body` writes it).
+
+    The window must be filled for the evaluation's time and copied to ``win32``.  Returns
+    False, acc untouched, when the float32 sums do not apply (a wavy sea and a hull not inside
+    the window): the caller runs the float64 sums.
+    """
+    flat = modes[M_FLAT] != 0
+    if not flat and not (winfo[W_USE] != 0.0 and hull_in_window(rot, px, py, params, winfo)):
+        return False
+    for i in range(LOAD_SIZE):
+        acc[i] = 0.0
+    sea = params[P_SEA_LEVEL]
+    level = modes[M_HYDRO] == HYDRO_LEVEL
+    # the rows that can be wet, and (level) the certainly wet ones, as the float64 sums do
+    zcut = sea if flat else winfo[W_ZMAX]
+    n_tri = active_rows(tri, rot, pz, zcut, params, T_KEY_LOWEST if level else T_KEY_CENTROID)
+    n_wet = 0
+    if level:
+        n_wet = wet_rows(tri, verts, rot, pz, sea if flat else winfo[W_ZMIN], params, n_tri)
+    rot32 = (np.float32(rot[0, 0]), np.float32(rot[0, 1]), np.float32(rot[0, 2]),
+             np.float32(rot[1, 0]), np.float32(rot[1, 1]), np.float32(rot[1, 2]),
+             np.float32(rot[2, 0]), np.float32(rot[2, 1]), np.float32(rot[2, 2]))
+    inv_cell = 1.0 / params[P_CELL]
+    # window coordinates of the COM (float64, then float32 offsets from it)
+    u0 = np.float32(px * inv_cell - winfo[W_J0])
+    v0 = np.float32(py * inv_cell - winfo[W_I0])
+    base = np.float32(sea - pz)
+    inv_cell32 = np.float32(inv_cell)
+    nx = np.int32(0 if flat else winfo[W_NX])
+    last_j = np.int32(0 if flat else winfo[W_NX] - 2.0)
+    last_i = np.int32(0 if flat else winfo[W_NY] - 2.0)
+    upx = rot[2, 0]                               # row 2 of R: the world vertical, body frame
+    upy = rot[2, 1]
+    upz = rot[2, 2]
+    fx = fy = fz = mx = my = mz = wet = 0.0
+    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+    # the centroid rule over rows [0, n_tri); the level waterline: its closed forms over the
+    # certainly wet rows [0, n_wet) (their [n]x M summed in advance), then rows [n_wet, n_tri)
+    first = n_tri if not level else n_wet
+    for start in range(0, first, BLOCK):
+        stop = min(start + BLOCK, first)
+        _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx, last_j,
+                      last_i, flat, scratch, cells)
+        if level:
+            b = _centroid_block(table, start, stop, False, scratch)
+        else:
+            b = _centroid_block(table, start, stop, True, scratch)
+        fx += b[0]
+        fy += b[1]
+        fz += b[2]
+        mx += b[3]
+        my += b[4]
+        mz += b[5]
+        wet += b[6]
+    if level and n_wet > 0:
+        last = n_wet - 1
+        k0 = verts[last, V_LEVEL_MOMENT_SUM]
+        k1 = verts[last, V_LEVEL_MOMENT_SUM + 1]
+        k2 = verts[last, V_LEVEL_MOMENT_SUM + 2]
+        k3 = verts[last, V_LEVEL_MOMENT_SUM + 3]
+        k4 = verts[last, V_LEVEL_MOMENT_SUM + 4]
+        k5 = verts[last, V_LEVEL_MOMENT_SUM + 5]
+        k6 = verts[last, V_LEVEL_MOMENT_SUM + 6]
+        k7 = verts[last, V_LEVEL_MOMENT_SUM + 7]
+        k8 = verts[last, V_LEVEL_MOMENT_SUM + 8]
+    for start in range(first, n_tri, BLOCK):
+        stop = min(start + BLOCK, n_tri)
+        _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx, last_j,
+                      last_i, flat, scratch, cells)
+        c = _level_block(table, start, stop, scratch, cells)
+        fx += c[0]
+        fy += c[1]
+        fz += c[2]
+        mx += c[3]
+        my += c[4]
+        mz += c[5]
+        wet += c[6]
+        k0 += c[7]
+        k1 += c[8]
+        k2 += c[9]
+        k3 += c[10]
+        k4 += c[11]
+        k5 += c[12]
+        k6 += c[13]
+        k7 += c[14]
+        k8 += c[15]
+        for q in range(c[16]):          # the waterline crosses these: clipped in float64
+            a = np.int64(cells[_CUT_ROW, q])
+            d = np.float64(scratch[_CUT_DEPTH, q])
+            sign, pf, pmx, pmy, pmz, piece, count = corner_piece(tri, verts, a, d, upx, upy,
+                                                                 upz)
+            if sign != 0.0:
+                fx, fy, fz, mx, my, mz, wet = add_corner_piece(
+                    tri, a, sign, pf, pmx, pmy, pmz, piece, fx, fy, fz, mx, my, mz, wet)
+            if count >= 2.0:            # two or three wet corners: the whole triangle too
+                fx, fy, fz, mx, my, mz, wet = add_whole(tri, a, d, fx, fy, fz, mx, my, mz,
+                                                        wet)
+                k0, k1, k2, k3, k4, k5, k6, k7, k8 = add_level_moment(
+                    verts, a, k0, k1, k2, k3, k4, k5, k6, k7, k8)
+    rho_g = params[P_DENSITY] * params[P_GRAVITY]
+    acc[L_FORCE] = -rho_g * fx
+    acc[L_FORCE + 1] = -rho_g * fy
+    acc[L_FORCE + 2] = -rho_g * fz
+    acc[L_TORQUE] = -rho_g * (mx + k0 * upx + k1 * upy + k2 * upz)
+    acc[L_TORQUE + 1] = -rho_g * (my + k3 * upx + k4 * upy + k5 * upz)
+    acc[L_TORQUE + 2] = -rho_g * (mz + k6 * upx + k7 * upy + k8 * upz)
+    acc[L_WET_AREA] = wet
+    return True
+
+
+@njit(cache=True, inline='always')
+def evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                          winfo, rot, acc, work):
+    """Pressure load (body frame, into acc) at the state's pose and time; fills rot.
+
+    ``work`` (:func:`single_workspace`) empty: exactly :func:`evaluate` (the float64 sums);
+    else the float32 sums of :func:`single_body` where they apply, the float64 ones
+    elsewhere.
+    """
+    table, win32, scratch, cells = work
+    if table.shape[0] == 0:
+        evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
+                 acc)
+        return
+    state_matrix(state, rot)
+    if win.shape[0] > 0:
+        fill_window(win, winfo, params, eta0, rate0, eta1, rate1, state[S_TIME])
+        nxw = win.shape[1]
+        for i in range(win.shape[0]):
+            for j in range(nxw):
+                win32[i * nxw + j] = win[i, j]
+    if not single_body(table, win32, scratch, cells, tri, verts, rot, state[S_POS],
+                       state[S_POS + 1], state[S_POS + 2], params, modes, winfo, acc):
+        hydrostatic_body(tri, verts, rot, state[S_POS], state[S_POS + 1], state[S_POS + 2],
+                         state[S_TIME], params, modes, eta0, rate0, eta1, rate1, win, winfo,
+                         acc)

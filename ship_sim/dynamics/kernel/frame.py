@@ -19,7 +19,8 @@ from __future__ import annotations
 from numba import njit
 import numpy as np
 
-from ship_sim.dynamics.kernel.forces import evaluate, make_window, report_load
+from ship_sim.dynamics.kernel.forces import (evaluate_at_precision, make_window, report_load,
+                                             single_workspace)
 from ship_sim.dynamics.kernel.radiation import linear_apply_load, radiation_flow
 from ship_sim.dynamics.kernel.rigid import apply_load, drift, sync_angular
 from ship_sim.dynamics.kernel.terms import (control, integrals_after, integrals_before,
@@ -34,14 +35,16 @@ from ship_sim.geometry.rotation import rotate
 
 @njit(cache=True, inline='always')
 def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc,
-          forcing, nu, hload):
+          forcing, nu, hload, work):
     """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11).
 
     ``forcing``: the controller's force and yaw torque (:data:`ship_sim.dynamics.layout.
     CONTROL`, zero when it is off); ``nu``, ``hload``: 6-vector scratch of the linear
-    hydrodynamics (:func:`ship_sim.dynamics.kernel.radiation.linear_apply_load`).
+    hydrodynamics (:func:`ship_sim.dynamics.kernel.radiation.linear_apply_load`); ``work``:
+    the float32 sums' arrays (:func:`ship_sim.dynamics.kernel.forces.single_workspace`).
     """
-    evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
+    evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                          winfo, rot, acc, work)
     g = params[P_GRAVITY]
     fx, fy, fz = rotate(rot, acc[L_FORCE], acc[L_FORCE + 1], acc[L_FORCE + 2])
     fz -= params[P_MASS] * g
@@ -94,6 +97,7 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     hload = np.zeros(6)
     zbuf = np.zeros(state.shape[0] - STATE_SIZE)       # the radiation states' scratch
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
+    work = single_workspace(tri, verts, modes, win)      # solver.precision float32 (else empty)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
     evaluations = 0
@@ -124,7 +128,7 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                 if need_control:
                     control(state, params, modes, key_times, key_pos, rot, tp, tv, forcing)
                 _kick(state, kc * h, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
-                      winfo, rot, acc, forcing, nu, hload)
+                      winfo, rot, acc, forcing, nu, hload, work)
                 if linear:
                     radiation_flow(state, params, modes, rot, k, nu, zbuf)
                 if need_flow:
@@ -132,6 +136,7 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                                   rot, tp, tv)
                 evaluations += 1
     sync_angular(state, params, modes, rot)
-    evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc)
+    evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                          winfo, rot, acc, work)
     report_load(rot, acc, out)
     out[O_EVALUATIONS] = float((evaluations + 1) * tri.shape[0])
