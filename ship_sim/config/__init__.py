@@ -11,6 +11,8 @@ parameters; a ROS 2 parameters file nests them (``ocean: {wind_speed: 10.0}``).
 - :mod:`ship_sim.config.checks`: every cross-parameter check, in the one tuple :data:`CHECKS`;
 - :mod:`ship_sim.config.params_file`: ROS 2 parameters files and ``KEY=VALUE`` overrides;
 - :mod:`ship_sim.config.values`: :class:`Config`, the immutable, validated values.
+- :mod:`ship_sim.config.files`: :func:`~ship_sim.config.files.config_dir`, where the package's
+  ``config/*.yaml`` files are.
 
 Any refusal raises :class:`~ship_sim.errors.ParameterError` with one sentence naming the
 parameter and what was expected.

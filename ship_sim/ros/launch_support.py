@@ -3,18 +3,9 @@ from __future__ import annotations
 
 import os
 
-PACKAGE = 'ship_sim'
-# The source tree's root: this file is ship_sim/ros/launch_support.py.
-SOURCE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from ship_sim.config.files import config_dir
 
-
-def config_dir() -> str:
-    """The package's ``config/``: the colcon share directory, else the source tree's."""
-    try:  # ament_index_python is there only in a ROS install: imported when asked
-        from ament_index_python.packages import get_package_share_directory
-        return os.path.join(get_package_share_directory(PACKAGE), 'config')
-    except Exception:  # not installed with colcon: the source tree
-        return os.path.join(SOURCE_ROOT, 'config')
+__all__ = ['config_dir', 'params_files']
 
 
 def params_files(text: str) -> list[str]:

@@ -4,11 +4,8 @@ poses differ -- with no message traffic between the ships.  Plus the fleet confi
 file.
 """
 import ast
-import os
 import pathlib
-import subprocess
-import sys
-import time
+import signal
 
 import pytest
 
@@ -16,8 +13,6 @@ pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
 
 from ship_sim.config import Config  # noqa: E402
@@ -38,13 +33,8 @@ def _stamp(msg) -> float:
     return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
 
-def test_three_node_processes_see_the_same_sea(ros_context, ros_domain):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    processes = []
-    client = rclpy.create_node('fleet_watcher', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(client)
+def test_three_node_processes_see_the_same_sea(rig):
+    client = rig.client
     grids = {ship: {} for ship in SHIPS}
     poses = {ship: None for ship in SHIPS}
     for ship in SHIPS:
@@ -56,37 +46,22 @@ def test_three_node_processes_see_the_same_sea(ros_context, ros_domain):
             poses[ship] = (msg.pose.position.x, msg.pose.position.y)
         client.create_subscription(Image, f'/{ship}/wave_height', on_grid, STATE_QOS)
         client.create_subscription(PoseStamped, f'/{ship}/pose', on_pose, STATE_QOS)
-    try:
-        for ship in SHIPS:
-            command = [sys.executable, '-m', 'ship_sim.ros.node', '--ros-args', '-r',
-                       f'__ns:=/{ship}', '--params-file', str(FLEET)]
-            for key, value in CHEAP.items():
-                command += ['-p', f'{key}:={value}']
-            processes.append(subprocess.Popen(command, env=env, cwd=ROOT,
-                                              stdout=subprocess.DEVNULL,
-                                              stderr=subprocess.PIPE, text=True))
+    processes = [rig.process(CHEAP, args=['-r', f'__ns:=/{ship}', '--params-file', str(FLEET)])
+                 for ship in SHIPS]
 
-        def common():
-            return set.intersection(*(set(g) for g in grids.values()))
-        end = time.monotonic() + 120.0
-        while len(common()) < 3 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.02)
-            assert all(p.poll() is None for p in processes), 'a ship node died'
-    finally:
-        client.destroy_node()
-        executor.shutdown()
-        errors = []
-        for process in processes:
-            process.terminate()
-        for process in processes:
-            try:
-                errors.append(process.communicate(timeout=20)[1])
-            except subprocess.TimeoutExpired:
-                process.kill()
-                errors.append(process.communicate()[1])
+    def common():
+        return set.intersection(*(set(g) for g in grids.values()))
+
+    def alive():
+        assert all(p.running() for p in processes), 'a ship node died'
+    rig.spin_until(lambda: len(common()) >= 3, 600.0, every=alive)
+    for process in processes:
+        process.send_signal(signal.SIGTERM)
+    stopped = [process.stop(None, timeout=20.0) for process in processes]
+    errors = [output for _, output in stopped]
     assert not any('Traceback' in text for text in errors), errors
     # SIGTERM is an orderly stop at any moment (ship_sim/ros/stopping.py): exit status 0
-    assert [process.returncode for process in processes] == [0] * len(processes), errors
+    assert [returncode for returncode, _ in stopped] == [0] * len(processes), errors
     stamps = sorted(common())
     assert len(stamps) >= 3, {ship: sorted(g)[:5] for ship, g in grids.items()}
     for stamp in stamps:

@@ -8,11 +8,7 @@ known by symmetry; ``base_link`` is the mesh origin (not the centre of mass), th
 The TF tests need ``tf2_msgs``: a ROS install has it, the venv gets it from
 ``tools/build_tf2_msgs.py`` (``tools/setup_env.sh``); without it they skip.
 """
-import os
 import pathlib
-import subprocess
-import sys
-import time
 
 import numpy as np
 import pytest
@@ -22,16 +18,12 @@ pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped, WrenchStamped  # noqa: E402, I100
 from nav_msgs.msg import Odometry  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 import trimesh  # noqa: E402
 
 from ship_sim.config import Config  # noqa: E402
 from ship_sim.ros import telemetry  # noqa: E402
 from ship_sim.ros.interfaces import qos_profile, STATE_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 from ship_sim.ros.topics import LATCHED, TF  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -59,13 +51,6 @@ def box_mesh(tmp_path):
     return str(path)
 
 
-def spin_until(executor, predicate, timeout=60.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end and not predicate():
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
 def _vector(v):
     return np.array([v.x, v.y, v.z])
 
@@ -79,47 +64,28 @@ def _stamp_ns(header):
 
 
 # ------------------------------------------------------------------ node process, second process
-def test_tf_from_a_node_process_matches_the_pose_and_the_hull(ros_context, ros_domain,
-                                                              box_mesh):
+def test_tf_from_a_node_process_matches_the_pose_and_the_hull(rig, box_mesh):
     tf2_msgs = _tf2_msgs()
     values = dict(CHEAP, **{'ship.mesh': box_mesh, 'ship.mass': 4000.0,
                             'imu.enabled': True, 'imu.mount_point': list(IMU_MOUNT),
                             'gps.enabled': True, 'gps.mount_point': list(GPS_MOUNT)})
-    command = [sys.executable, '-m', 'ship_sim.ros.node', '--ros-args']
-    for key, value in values.items():
-        command += ['-p', f'{key}:={value}']
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    process = subprocess.Popen(command, env=env, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True)
-    client = rclpy.create_node('frames_client', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(client)
+    process = rig.process(values)
     got = {'tf': [], 'tf_static': [], 'pose': [], 'odom': [], 'wrench': []}
-    client.create_subscription(tf2_msgs.TFMessage, '/tf', got['tf'].append, qos_profile(TF))
-    client.create_subscription(PoseStamped, 'pose', got['pose'].append, STATE_QOS)
-    client.create_subscription(Odometry, 'odom', got['odom'].append, STATE_QOS)
-    client.create_subscription(WrenchStamped, 'wrench', got['wrench'].append, STATE_QOS)
-    try:
-        # generous: start-up compiles the kernel when its cache is stale (minutes when loaded)
-        assert spin_until(executor, lambda: len(got['pose']) >= 20 and len(got['tf']) >= 20
-                          or process.poll() is not None, 600.0), 'no pose and /tf'
-        assert process.poll() is None, process.stderr.read()
-        # a late subscriber still gets the latched /tf_static (transient local)
-        client.create_subscription(tf2_msgs.TFMessage, '/tf_static', got['tf_static'].append,
+    rig.client.create_subscription(tf2_msgs.TFMessage, '/tf', got['tf'].append,
+                                   qos_profile(TF))
+    rig.client.create_subscription(PoseStamped, 'pose', got['pose'].append, STATE_QOS)
+    rig.client.create_subscription(Odometry, 'odom', got['odom'].append, STATE_QOS)
+    rig.client.create_subscription(WrenchStamped, 'wrench', got['wrench'].append, STATE_QOS)
+    # generous: start-up compiles the kernel when its cache is stale (minutes when loaded)
+    assert rig.spin_until(lambda: len(got['pose']) >= 20 and len(got['tf']) >= 20
+                          or not process.running(), 600.0), 'no pose and /tf'
+    assert process.running(), process.output()
+    # a late subscriber still gets the latched /tf_static (transient local)
+    rig.client.create_subscription(tf2_msgs.TFMessage, '/tf_static', got['tf_static'].append,
                                    qos_profile(LATCHED))
-        assert spin_until(executor, lambda: got['tf_static'], 60.0), 'no /tf_static'
-    finally:
-        executor.remove_node(client)
-        client.destroy_node()
-        executor.shutdown()
-        process.terminate()
-        try:
-            errors = process.communicate(timeout=30)[1]
-        except subprocess.TimeoutExpired:
-            process.kill()
-            errors = process.communicate()[1]
-    assert process.returncode == 0 and 'Traceback' not in errors, errors
+    assert rig.spin_until(lambda: got['tf_static'], 60.0), 'no /tf_static'
+    returncode, errors = process.stop(timeout=30.0)
+    assert returncode == 0 and 'Traceback' not in errors, errors
 
     # /tf_static: base_link -> center_of_mass at the box's centre, the sensors at their mounts
     static = {t.child_frame_id: t for t in got['tf_static'][-1].transforms}
@@ -166,49 +132,25 @@ def test_tf_from_a_node_process_matches_the_pose_and_the_hull(ros_context, ros_d
 
 
 # ------------------------------------------------------------------ in-process node
-@pytest.fixture
-def rig(ros_context):
-    """(node factory, executor, client node); destroys everything afterwards."""
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('frames_rig_client', context=ros_context)
-    executor.add_node(client)
-    nodes = []
-
-    def factory(values=None):
-        config = Config(dict(CHEAP, **(values or {})))
-        node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-        executor.add_node(node)
-        nodes.append(node)
-        return node
-    try:
-        yield factory, executor, client
-    finally:
-        for node in nodes + [client]:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-
-
 def test_pose_is_the_mesh_origin_and_the_wrench_is_about_the_centre_of_mass(rig):
-    factory, executor, client = rig
     # the cargo ship: its centre of mass is 1.4 m aft and 0.7 m above the mesh origin
-    node = factory({'ship.mesh': 'builtin:cargo', 'ocean.spectrum': 'ochi',
-                    'ocean.grid_size': 64, 'ship.initial_orientation': [0.05, -0.03, 0.8],
-                    'real_time_factor': 0.0})
+    node = rig.node(CHEAP, {'ship.mesh': 'builtin:cargo', 'ocean.spectrum': 'ochi',
+                            'ocean.grid_size': 64, 'ship.initial_orientation': [0.05, -0.03, 0.8],
+                            'real_time_factor': 0.0})
     center = np.asarray(node.simulation.hull.center_of_mass)
     assert np.linalg.norm(center) > 1.0
     got = []
     wrenches = []
-    client.create_subscription(PoseStamped, 'pose', got.append, STATE_QOS)
-    client.create_subscription(WrenchStamped, 'wrench', wrenches.append, STATE_QOS)
-    assert spin_until(executor, lambda: len(got) >= 3 and len(wrenches) >= 3)
-    executor.remove_node(node)               # hold the state still while comparing
-    spin_until(executor, lambda: False, 0.5)
+    rig.client.create_subscription(PoseStamped, 'pose', got.append, STATE_QOS)
+    rig.client.create_subscription(WrenchStamped, 'wrench', wrenches.append, STATE_QOS)
+    assert rig.spin_until(lambda: len(got) >= 3 and len(wrenches) >= 3)
+    rig.executor.remove_node(node)               # hold the state still while comparing
+    rig.spin_for(0.5)
     state = node.simulation.state
     stamp = round(state.time * 1e9)
     (pose,) = [p for p in got if _stamp_ns(p.header) == stamp]
     (wrench,) = [w for w in wrenches if _stamp_ns(w.header) == stamp]
-    executor.add_node(node)
+    rig.executor.add_node(node)
     # where the rigid motion of thesis (2.6) puts the mesh origin (model point 0)
     origin = telemetry.world_points(np.zeros((1, 3)), center, state.position,
                                     state.orientation)[0]
@@ -227,26 +169,24 @@ def test_pose_is_the_mesh_origin_and_the_wrench_is_about_the_centre_of_mass(rig)
 
 def test_a_renamed_frame_is_sent_again_on_tf_static(rig):
     tf2_msgs = _tf2_msgs()
-    factory, executor, client = rig
-    node = factory()
+    node = rig.node(CHEAP)
     got = []
-    client.create_subscription(tf2_msgs.TFMessage, '/tf_static', got.append,
-                               qos_profile(LATCHED))
-    assert spin_until(executor, lambda: got)
+    rig.client.create_subscription(tf2_msgs.TFMessage, '/tf_static', got.append,
+                                   qos_profile(LATCHED))
+    assert rig.spin_until(lambda: got)
     assert [t.child_frame_id for t in got[-1].transforms] == ['center_of_mass']
     result = node.set_parameters([Parameter('center_of_mass_frame_id',
                                             Parameter.Type.STRING, 'cog')])[0]
     assert result.successful, result.reason
-    assert spin_until(executor, lambda: got[-1].transforms[0].child_frame_id == 'cog')
+    assert rig.spin_until(lambda: got[-1].transforms[0].child_frame_id == 'cog')
     assert got[-1].transforms[0].header.frame_id == 'base_link'
 
 
 def test_publish_tf_false_offers_no_tf(rig):
-    factory, executor, client = rig
-    node = factory({'publish_tf': False})
+    node = rig.node(CHEAP, {'publish_tf': False})
     poses = []
-    client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
-    assert spin_until(executor, lambda: len(poses) >= 3)
+    rig.client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
+    assert rig.spin_until(lambda: len(poses) >= 3)
     names = dict(node.get_topic_names_and_types())
     assert '/tf' not in names and '/tf_static' not in names
     assert not node.get_publishers_info_by_topic('/tf')
@@ -260,8 +200,7 @@ def test_publish_tf_false_offers_no_tf(rig):
 ])
 def test_a_bad_frame_name_is_refused_in_one_sentence_and_the_node_goes_on(
         rig, name, value, expected):
-    factory, executor, _ = rig
-    node = factory()
+    node = rig.node(CHEAP)
     before = node.config['child_frame_id']
     result = node.set_parameters([Parameter(name, Parameter.Type.STRING, value)])[0]
     assert not result.successful
@@ -269,7 +208,7 @@ def test_a_bad_frame_name_is_refused_in_one_sentence_and_the_node_goes_on(
     assert '\n' not in result.reason and 'Traceback' not in result.reason
     assert node.config['child_frame_id'] == before
     frame = node.simulation.state.frame
-    assert spin_until(executor, lambda: node.simulation.state.frame > frame + 2)
+    assert rig.spin_until(lambda: node.simulation.state.frame > frame + 2)
 
 
 def test_the_fleet_ships_share_no_frame():

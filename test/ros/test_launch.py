@@ -4,21 +4,16 @@ exist (a colcon workspace), skipped cleanly elsewhere (the ros-jazzy-* wheels ha
 The launch file runs in its own process (a LaunchService), on an isolated domain; a client
 here waits for the namespaced pose, then Ctrl-C must stop everything cleanly.
 """
-import os
 import pathlib
 import signal
-import subprocess
 import sys
 import textwrap
-import time
 
 import pytest
 
 pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
 
@@ -40,7 +35,7 @@ def _require_launch():
         pytest.skip('ship_sim is not installed in an ament workspace (colcon build)')
 
 
-def test_launch_file_starts_a_namespaced_node(ros_domain, ros_context):
+def test_launch_file_starts_a_namespaced_node(rig):
     _require_launch()
     script = textwrap.dedent(f'''
         import sys
@@ -55,30 +50,11 @@ def test_launch_file_starts_a_namespaced_node(ros_domain, ros_context):
             launch_arguments=arguments.items())]))
         sys.exit(service.run())
     ''')
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    process = subprocess.Popen([sys.executable, '-c', script], env=env,
-                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    client = rclpy.create_node('launch_client', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(client)
+    process = rig.run([sys.executable, '-c', script])
     poses = []
-    client.create_subscription(PoseStamped, '/launched/pose', poses.append, STATE_QOS)
-    try:
-        end = time.monotonic() + 120.0
-        while not poses and time.monotonic() < end and process.poll() is None:
-            executor.spin_once(timeout_sec=0.1)
-        assert poses, 'no pose on /launched/pose'
-        assert poses[-1].header.frame_id == 'odom'
-    finally:
-        executor.remove_node(client)
-        client.destroy_node()
-        executor.shutdown()
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-        try:
-            output, _ = process.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            output, _ = process.communicate()
-    assert process.returncode == 0, output
+    rig.client.create_subscription(PoseStamped, '/launched/pose', poses.append, STATE_QOS)
+    rig.spin_until(lambda: poses or not process.running(), 600.0)
+    assert poses, 'no pose on /launched/pose'
+    assert poses[-1].header.frame_id == 'odom'
+    returncode, output = process.stop(signal.SIGINT, timeout=30.0)
+    assert returncode == 0, output

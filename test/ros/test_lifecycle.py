@@ -8,12 +8,7 @@ requested out of order are refused with one sentence and the node goes on; ``shu
 the process with exit status 0, and so does SIGTERM while active.  A configuration that
 cannot be built fails ``configure`` and leaves the node unconfigured.
 """
-import os
-import pathlib
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
 
@@ -22,12 +17,9 @@ pytest.importorskip('rclpy')
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
 from lifecycle_msgs.msg import Transition  # noqa: E402
 from lifecycle_msgs.srv import ChangeState, GetState  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 # the thesis' hydrodynamics: no seakeeping fit at start-up (these tests are about time)
 CHEAP = {'ship.mesh': 'builtin:torus', 'hydrodynamics.model': 'thesis',
          'ocean.grid_size': 32, 'solver.substeps': 10,
@@ -36,44 +28,18 @@ CHEAP = {'ship.mesh': 'builtin:torus', 'hydrodynamics.model': 'thesis',
 START_UP = 600.0    # s: a cold numba compile on a loaded machine can take minutes
 
 
-def start_node(domain, extra=()):
-    command = [sys.executable, '-m', 'ship_sim.ros.lifecycle', '--ros-args']
-    for key, value in CHEAP.items():
-        command += ['-p', f'{key}:={value}']
-    command += list(extra)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    return subprocess.Popen(command, env=env, cwd=ROOT, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
-
-
-def spin_until(executor, predicate, timeout):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end and not predicate():
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
-def spin_for(executor, duration):
-    spin_until(executor, lambda: False, duration)
-
-
 class Manager:
     """What a lifecycle manager does: change and query the state; here it also counts poses."""
 
-    def __init__(self, context):
-        self.node = rclpy.create_node('lifecycle_manager', context=context)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
+    def __init__(self, rig):
+        self.rig, self.node = rig, rig.client
         self.poses = []
         self.node.create_subscription(PoseStamped, '/pose', self.poses.append, STATE_QOS)
         self._change = self.node.create_client(ChangeState, '/ship_sim/change_state')
         self._get = self.node.create_client(GetState, '/ship_sim/get_state')
 
     def _call(self, client, request, timeout):
-        assert client.wait_for_service(timeout_sec=timeout), client.srv_name
-        future = client.call_async(request)
-        assert spin_until(self.executor, future.done, timeout), client.srv_name
-        return future.result()
+        return self.rig.call(client, request, timeout)
 
     def state(self, timeout=30.0):
         return self._call(self._get, GetState.Request(), timeout).current_state.label
@@ -87,91 +53,68 @@ class Manager:
 
     def quiet_for(self, duration):
         """No pose arrives during ``duration`` (after draining what was in flight)."""
-        spin_for(self.executor, 0.3)
+        self.rig.spin_for(0.3)
         count = len(self.poses)
-        spin_for(self.executor, duration)
+        self.rig.spin_for(duration)
         return len(self.poses) == count
-
-    def close(self):
-        self.executor.remove_node(self.node)
-        self.node.destroy_node()
-        self.executor.shutdown()
 
 
 @pytest.fixture
-def manager(ros_context):
-    manager = Manager(ros_context)
-    try:
-        yield manager
-    finally:
-        manager.close()
-
-
-def finish(process, timeout=60):
-    try:
-        _, errors = process.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        _, errors = process.communicate()
-    return process.returncode, errors
+def manager(rig):
+    return Manager(rig)
 
 
 def seconds(pose):
     return pose.header.stamp.sec + 1e-9 * pose.header.stamp.nanosec
 
 
-def test_poses_flow_only_while_active_and_shutdown_ends_the_process(ros_domain, manager):
-    process = start_node(ros_domain)
-    try:
-        assert manager.state(START_UP) == 'unconfigured'
-        assert manager.pose_publishers() == 0 and manager.quiet_for(0.5)
-        # out of order: refused with a sentence, the node goes on
-        assert not manager.change(Transition.TRANSITION_ACTIVATE)
-        assert not manager.change(label='deactivate')
-        assert manager.state() == 'unconfigured'
+def test_poses_flow_only_while_active_and_shutdown_ends_the_process(rig, manager):
+    process = rig.process(CHEAP, module='ship_sim.ros.lifecycle')
+    assert manager.state(START_UP) == 'unconfigured'
+    assert manager.pose_publishers() == 0 and manager.quiet_for(0.5)
+    # out of order: refused with a sentence, the node goes on
+    assert not manager.change(Transition.TRANSITION_ACTIVATE)
+    assert not manager.change(label='deactivate')
+    assert manager.state() == 'unconfigured'
 
-        assert manager.change(Transition.TRANSITION_CONFIGURE)
-        assert manager.state() == 'inactive'
-        assert spin_until(manager.executor, lambda: manager.pose_publishers() >= 1, 30.0)
-        assert manager.quiet_for(1.0)                     # configured, not active: silent
-        assert not manager.change(Transition.TRANSITION_CONFIGURE)   # already configured
+    assert manager.change(Transition.TRANSITION_CONFIGURE)
+    assert manager.state() == 'inactive'
+    assert rig.spin_until(lambda: manager.pose_publishers() >= 1, 30.0)
+    assert manager.quiet_for(1.0)                     # configured, not active: silent
+    assert not manager.change(Transition.TRANSITION_CONFIGURE)   # already configured
 
-        assert manager.change(Transition.TRANSITION_ACTIVATE)
-        assert manager.state() == 'active'
-        assert spin_until(manager.executor, lambda: len(manager.poses) >= 10, 60.0)
-        assert manager.change(Transition.TRANSITION_DEACTIVATE)
-        assert manager.state() == 'inactive' and manager.quiet_for(1.0)
-        paused_at = seconds(manager.poses[-1])
+    assert manager.change(Transition.TRANSITION_ACTIVATE)
+    assert manager.state() == 'active'
+    assert rig.spin_until(lambda: len(manager.poses) >= 10, 60.0)
+    assert manager.change(Transition.TRANSITION_DEACTIVATE)
+    assert manager.state() == 'inactive' and manager.quiet_for(1.0)
+    paused_at = seconds(manager.poses[-1])
 
-        assert manager.change(label='activate')          # goes on from where it paused
-        count = len(manager.poses)
-        assert spin_until(manager.executor, lambda: len(manager.poses) >= count + 20, 60.0)
-        resumed = [seconds(pose) for pose in manager.poses[count:]]
-        assert resumed[0] >= paused_at and resumed == sorted(resumed)
-        assert resumed[0] < paused_at + 0.5               # paused: not wall time ahead
+    assert manager.change(label='activate')          # goes on from where it paused
+    count = len(manager.poses)
+    assert rig.spin_until(lambda: len(manager.poses) >= count + 20, 60.0)
+    resumed = [seconds(pose) for pose in manager.poses[count:]]
+    assert resumed[0] >= paused_at and resumed == sorted(resumed)
+    assert resumed[0] < paused_at + 0.5               # paused: not wall time ahead
 
-        assert manager.change(Transition.TRANSITION_DEACTIVATE)
-        before_cleanup = seconds(manager.poses[-1])       # >= 1 s: 20 frames after a pause
-        assert manager.change(Transition.TRANSITION_CLEANUP)
-        assert manager.state() == 'unconfigured'
-        assert spin_until(manager.executor, lambda: manager.pose_publishers() == 0, 30.0)
-        assert manager.quiet_for(0.5)
+    assert manager.change(Transition.TRANSITION_DEACTIVATE)
+    before_cleanup = seconds(manager.poses[-1])       # >= 1 s: 20 frames after a pause
+    assert manager.change(Transition.TRANSITION_CLEANUP)
+    assert manager.state() == 'unconfigured'
+    assert rig.spin_until(lambda: manager.pose_publishers() == 0, 30.0)
+    assert manager.quiet_for(0.5)
 
-        assert manager.change(Transition.TRANSITION_CONFIGURE)   # rebuilt from scratch:
-        assert spin_until(manager.executor, lambda: manager.pose_publishers() >= 1, 30.0)
-        spin_for(manager.executor, 0.5)                   # (the new publisher matched)
-        assert manager.change(Transition.TRANSITION_ACTIVATE)
-        count = len(manager.poses)
-        assert spin_until(manager.executor, lambda: len(manager.poses) > count + 3, 60.0)
-        fresh = [seconds(pose) for pose in manager.poses[count:]]
-        assert fresh[0] < before_cleanup and fresh == sorted(fresh)   # time started again
+    assert manager.change(Transition.TRANSITION_CONFIGURE)   # rebuilt from scratch:
+    assert rig.spin_until(lambda: manager.pose_publishers() >= 1, 30.0)
+    rig.spin_for(0.5)               # (the new publisher matched)
+    assert manager.change(Transition.TRANSITION_ACTIVATE)
+    count = len(manager.poses)
+    assert rig.spin_until(lambda: len(manager.poses) > count + 3, 60.0)
+    fresh = [seconds(pose) for pose in manager.poses[count:]]
+    assert fresh[0] < before_cleanup and fresh == sorted(fresh)   # time started again
 
-        assert manager.change(Transition.TRANSITION_ACTIVE_SHUTDOWN)
-        returncode, errors = finish(process)
-    finally:
-        if process.poll() is None:     # a failure above: show what the node said
-            process.terminate()
-            print(finish(process)[1])
+    assert manager.change(Transition.TRANSITION_ACTIVE_SHUTDOWN)
+    returncode, errors = process.stop(None)
     assert returncode == 0 and 'Traceback' not in errors, errors
     refusals = [line for line in errors.splitlines() if 'refused' in line]
     assert "lifecycle transition 'activate' refused: the node is unconfigured, which offers " \
@@ -183,20 +126,16 @@ def test_poses_flow_only_while_active_and_shutdown_ends_the_process(ros_domain, 
 
 
 def test_a_configuration_that_cannot_be_built_fails_configure_and_the_node_goes_on(
-        ros_domain, manager, tmp_path):
+        rig, manager, tmp_path):
     missing = tmp_path / 'no_such_hull.obj'
-    process = start_node(ros_domain, ['-p', f'ship.mesh:={missing}'])
-    try:
-        assert manager.state(START_UP) == 'unconfigured'
-        assert not manager.change(Transition.TRANSITION_CONFIGURE)
-        assert manager.state() == 'unconfigured'
-        assert manager.pose_publishers() == 0
-        assert manager.change(Transition.TRANSITION_UNCONFIGURED_SHUTDOWN)
-        returncode, errors = finish(process)
-    finally:
-        if process.poll() is None:     # a failure above: show what the node said
-            process.terminate()
-            print(finish(process)[1])
+    process = rig.process(dict(CHEAP, **{'ship.mesh': str(missing)}),
+                          module='ship_sim.ros.lifecycle')
+    assert manager.state(START_UP) == 'unconfigured'
+    assert not manager.change(Transition.TRANSITION_CONFIGURE)
+    assert manager.state() == 'unconfigured'
+    assert manager.pose_publishers() == 0
+    assert manager.change(Transition.TRANSITION_UNCONFIGURED_SHUTDOWN)
+    returncode, errors = process.stop(None)
     assert returncode == 0 and 'Traceback' not in errors, errors
     failed = [line for line in errors.splitlines() if 'configure failed' in line]
     assert len(failed) == 1 and 'no_such_hull.obj' in failed[0], errors
@@ -204,17 +143,11 @@ def test_a_configuration_that_cannot_be_built_fails_configure_and_the_node_goes_
                               'configure again).')
 
 
-def test_a_stop_signal_while_active_exits_cleanly(ros_domain, manager):
-    process = start_node(ros_domain)
-    try:
-        assert manager.state(START_UP) == 'unconfigured'
-        assert manager.change(Transition.TRANSITION_CONFIGURE)
-        assert manager.change(Transition.TRANSITION_ACTIVATE)
-        assert spin_until(manager.executor, lambda: len(manager.poses) >= 3, 60.0)
-        process.send_signal(signal.SIGTERM)
-        returncode, errors = finish(process)
-    finally:
-        if process.poll() is None:
-            process.terminate()
-            print(finish(process)[1])
+def test_a_stop_signal_while_active_exits_cleanly(rig, manager):
+    process = rig.process(CHEAP, module='ship_sim.ros.lifecycle')
+    assert manager.state(START_UP) == 'unconfigured'
+    assert manager.change(Transition.TRANSITION_CONFIGURE)
+    assert manager.change(Transition.TRANSITION_ACTIVATE)
+    assert rig.spin_until(lambda: len(manager.poses) >= 3, 60.0)
+    returncode, errors = process.stop(signal.SIGTERM)
     assert returncode == 0 and 'Traceback' not in errors, errors

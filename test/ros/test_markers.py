@@ -5,16 +5,12 @@ Truth: an ocean built here from the same parameters (``OceanSurface.sample`` at 
 x, y: the ocean's own sampler, independent of any grid layout); the hull loaded here from
 the same parameters (``load_hull``); the image decoded from its raw bytes with numpy.
 """
-import time
-
 import pytest
 
 pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
 from visualization_msgs.msg import Marker  # noqa: E402
@@ -24,8 +20,6 @@ from ship_sim.geometry.rotation import rotation_matrix  # noqa: E402
 from ship_sim.hull.loading import load_hull  # noqa: E402
 from ship_sim.ocean.surface import OceanSurface  # noqa: E402
 from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 # The thesis torus on a small, real sea; the ship away from the origin so the sea window
 # wraps around the periodic patch (y < 0).
@@ -35,39 +29,14 @@ FAST = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 64, 'solver.substeps': 
         'ocean.significant_wave_height': 0.54, 'ship.initial_position': [23.0, -31.0, 0.0]}
 
 
-def spin_until(executor, predicate, timeout=30.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
 def seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-@pytest.fixture
-def rig(ros_context):
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('test_client', context=ros_context)
-    executor.add_node(client)
-    nodes = []
-
-    def factory(values):
-        config = Config(dict(FAST, **values))
-        node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-        executor.add_node(node)
-        nodes.append(node)
-        return node, config
-    try:
-        yield factory, executor, client
-    finally:
-        for node in nodes + [client]:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
+def start(rig, values):
+    """A node of FAST and ``values`` in the rig, and the Config the truth is built from."""
+    config = Config(dict(FAST, **values))
+    return rig.node(config), config
 
 
 def _vertices(marker):
@@ -75,15 +44,14 @@ def _vertices(marker):
 
 
 def test_sea_marker_matches_the_ocean_and_the_image_is_north_up(rig):
-    factory, executor, client = rig
     seas, images = {}, {}
     for kind, name, store in ((Marker, 'sea', seas), (Image, 'wave_height', images)):
-        client.create_subscription(
+        rig.client.create_subscription(
             kind, name, lambda m, store=store: store.setdefault(seconds(m.header.stamp), m),
             STATE_QOS)
-    node, config = factory({'sea_view.rate': 4.0, 'wave_height_rate': 4.0,
-                            'sea_view.size': 40.0})
-    assert spin_until(executor, lambda: len(set(seas) & set(images)) >= 3, 240.0)
+    node, config = start(rig, {'sea_view.rate': 4.0, 'wave_height_rate': 4.0,
+                               'sea_view.size': 40.0})
+    assert rig.spin_until(lambda: len(set(seas) & set(images)) >= 3, 240.0)
     ocean = OceanSurface(config)
     cell = ocean.cell_size
     n = ocean.grid_size
@@ -122,14 +90,13 @@ def test_sea_marker_matches_the_ocean_and_the_image_is_north_up(rig):
 
 
 def test_hull_marker_is_latched_frame_locked_in_base_link(rig):
-    factory, executor, client = rig
     poses = []
-    client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
-    node, config = factory({'hull_rate': 0.01})     # sent at start, then once per 100 s
-    assert spin_until(executor, lambda: len(poses) >= 5, 240.0)
+    rig.client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
+    node, config = start(rig, {'hull_rate': 0.01})     # sent at start, then once per 100 s
+    assert rig.spin_until(lambda: len(poses) >= 5, 240.0)
     late = []                                       # a late subscriber still gets it
-    client.create_subscription(Marker, 'hull', late.append, LATCHED_QOS)
-    assert spin_until(executor, lambda: late, 60.0)
+    rig.client.create_subscription(Marker, 'hull', late.append, LATCHED_QOS)
+    assert rig.spin_until(lambda: late, 60.0)
     marker = late[0]
     assert marker.header.frame_id == config['child_frame_id']
     assert marker.frame_locked and marker.type == Marker.TRIANGLE_LIST
@@ -141,8 +108,7 @@ def test_hull_marker_is_latched_frame_locked_in_base_link(rig):
     # placed by base_link's pose (what /tf carries), the points are the hull in the world:
     # the centre of mass (the model-frame point c) lands on the simulation's centre of mass
     node.paused = True                              # the last pose is then the current state
-    end = time.monotonic() + 0.5
-    spin_until(executor, lambda: time.monotonic() > end, 5.0)
+    rig.spin_for(0.5)
     pose = poses[-1].pose
     rotation = rotation_matrix([pose.orientation.x, pose.orientation.y, pose.orientation.z,
                                 pose.orientation.w])
@@ -153,20 +119,19 @@ def test_hull_marker_is_latched_frame_locked_in_base_link(rig):
 
 
 def test_a_too_large_sea_is_refused_in_one_sentence_and_the_sea_goes_on(rig):
-    factory, executor, client = rig
     seas = []
-    client.create_subscription(Marker, 'sea', seas.append, STATE_QOS)
-    node, _ = factory({'sea_view.rate': 5.0})
-    assert spin_until(executor, lambda: len(seas) >= 2, 240.0)
+    rig.client.create_subscription(Marker, 'sea', seas.append, STATE_QOS)
+    node, _ = start(rig, {'sea_view.rate': 5.0})
+    assert rig.spin_until(lambda: len(seas) >= 2, 240.0)
     result = node.set_parameters([Parameter('sea_view.size', value=1.0e5)])[0]
     assert not result.successful
     assert 'sea_view.size' in result.reason and '\n' not in result.reason
     assert node.config['sea_view.size'] == 50.0
     count = len(seas)
-    assert spin_until(executor, lambda: len(seas) >= count + 2, 60.0)
+    assert rig.spin_until(lambda: len(seas) >= count + 2, 60.0)
     assert node.set_parameters([Parameter('sea_view.size', value=20.0)])[0].successful
     count = len(seas)
-    assert spin_until(executor, lambda: len(seas) >= count + 2, 60.0)
+    assert rig.spin_until(lambda: len(seas) >= count + 2, 60.0)
     assert np.ptp(_vertices(seas[-1])[:, 0]) < 20.0 + 2 * node.simulation.ocean.cell_size
 
 
@@ -174,13 +139,11 @@ def test_the_node_writes_a_rerun_recording(rig, tmp_path):
     rerun = pytest.importorskip('rerun')
     path = tmp_path / 'node.rrd'
     poses = []
-    factory, executor, client = rig
-    client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
-    node, _ = factory({'rerun_path': str(path), 'sea_view.rate': 5.0})
-    assert spin_until(executor, lambda: len(poses) >= 20, 240.0)
-    executor.remove_node(node)
+    rig.client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
+    node, _ = start(rig, {'rerun_path': str(path), 'sea_view.rate': 5.0})
+    assert rig.spin_until(lambda: len(poses) >= 20, 240.0)
     frames = node.simulation.state.frame
-    node.destroy_node()                             # closes the recording
+    rig.destroy(node)                               # closes the recording
     rows = {}
     for chunk in rerun.chunk.RrdReader(str(path)).stream().to_chunks():
         rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows

@@ -1,7 +1,7 @@
 """The ROS 2 node in-process: parameters, refused sets, targets, invalid messages, services.
 
-Each test gets its own rclpy Context and DDS domain (conftest ``ros_context``); every wait is a
-bounded ``spin_once`` loop.  Physics is checked against independent truth where the node
+Each test gets its own rclpy Context and DDS domain (test/ros/conftest.py's ``rig``); every wait
+is a bounded ``spin_once`` loop.  Physics is checked against independent truth where the node
 reports it (the torus' Archimedes draft, the ocean's own sampler for the published grid).
 """
 import importlib.util
@@ -19,8 +19,6 @@ from geometry_msgs.msg import PoseStamped, Twist, TwistStamped  # noqa: E402
 from nav_msgs.msg import MapMetaData  # noqa: E402
 import numpy as np  # noqa: E402
 from rcl_interfaces.msg import ParameterType  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
@@ -32,7 +30,6 @@ from ship_sim.geometry import rotation  # noqa: E402
 from ship_sim.ros import telemetry  # noqa: E402
 from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS, TARGET_QOS  # noqa: E402
 from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 from ship_sim.ros.topics import PUBLISHED, SUBSCRIBED  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -47,59 +44,13 @@ QUICK_PID = {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': [4.0, 4
              'ocean.significant_wave_height': 0.0}
 
 
-def make_node(context, values=None, **kwargs):
-    config = Config(dict(FAST, **(values or {})))
-    return ShipSimNode(context=context, parameter_overrides=parameter_overrides(config),
-                       **kwargs)
-
-
-def spin_until(executor, predicate, timeout=30.0):
-    """Spin until ``predicate()`` is true or ``timeout`` wall seconds passed; return it."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
 def seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def call(executor, client, request, timeout=30.0):
-    assert client.wait_for_service(timeout_sec=timeout)
-    future = client.call_async(request)
-    assert spin_until(executor, future.done, timeout)
-    return future.result()
-
-
-@pytest.fixture
-def rig(ros_context):
-    """(node factory, executor, client node); destroys everything afterwards."""
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('test_client', context=ros_context)
-    executor.add_node(client)
-    nodes = []
-
-    def factory(values=None, **kwargs):
-        node = make_node(ros_context, values, **kwargs)
-        executor.add_node(node)
-        nodes.append(node)
-        return node
-    try:
-        yield factory, executor, client
-    finally:
-        for node in nodes + [client]:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-
-
 # ------------------------------------------------------------------------------ parameters
 def test_every_parameter_is_declared_with_type_range_and_read_only(rig):
-    factory, _, _ = rig
-    node = factory()
+    node = rig.node(FAST)
     kinds = {'double': ParameterType.PARAMETER_DOUBLE,
              'integer': ParameterType.PARAMETER_INTEGER,
              'bool': ParameterType.PARAMETER_BOOL, 'string': ParameterType.PARAMETER_STRING,
@@ -126,9 +77,8 @@ def test_every_parameter_is_declared_with_type_range_and_read_only(rig):
 
 
 def test_integers_for_doubles_are_accepted_and_stored_as_doubles(rig):
-    factory, _, _ = rig
-    node = factory(cli_args=['--ros-args', '-p', 'density:=1000', '-p', 'pid.kd:=3',
-                             '-p', 'ship.initial_position:=[1, 2, 0]'])
+    node = rig.node(FAST, cli_args=['--ros-args', '-p', 'density:=1000', '-p', 'pid.kd:=3',
+                                    '-p', 'ship.initial_position:=[1, 2, 0]'])
     assert node.config['density'] == 1000.0
     density = node.get_parameter('density')
     assert density.type_ == Parameter.Type.DOUBLE and density.value == 1000.0
@@ -141,18 +91,16 @@ def test_integers_for_doubles_are_accepted_and_stored_as_doubles(rig):
     assert node.simulation.config['gravity'] == 10.0
 
 
-def test_params_files_give_the_node_what_config_load_gives_ship_sim_run(ros_context):
+def test_params_files_give_the_node_what_config_load_gives_ship_sim_run(rig):
     files = [str(ROOT / 'config' / name)
              for name in ('torus.yaml', 'sea_storm.yaml', 'damping_both.yaml')]
     args = ['--ros-args']
     for path in files:
         args += ['--params-file', path]
-    node = ShipSimNode(context=ros_context, cli_args=args + ['-p', 'ocean.grid_size:=64'])
-    try:
-        expected = Config.load(files, ['ocean.grid_size=64'])
-        assert node.config == expected
-    finally:
-        node.destroy_node()
+    node = rig.add(ShipSimNode(context=rig.context,
+                               cli_args=args + ['-p', 'ocean.grid_size:=64']))
+    expected = Config.load(files, ['ocean.grid_size=64'])
+    assert node.config == expected
 
 
 @pytest.mark.parametrize('name, value', [
@@ -171,8 +119,7 @@ def test_params_files_give_the_node_what_config_load_gives_ship_sim_run(ros_cont
     ('solver.frame_rate', 30.0),
 ])
 def test_refused_sets_give_a_reason_and_change_nothing(rig, name, value):
-    factory, _, _ = rig
-    node = factory()
+    node = rig.node(FAST)
     before = node.config
     value_before = node.get_parameter(name).value
     result = node.set_parameters([Parameter(name, value=value)])[0]
@@ -187,8 +134,7 @@ def _same(a, b):
 
 
 def test_atomic_set_is_validated_as_a_whole(rig):
-    factory, _, _ = rig
-    node = factory()
+    node = rig.node(FAST)
     result = node.set_parameters_atomically([
         Parameter('pid.trajectory_times', value=[0.0, 10.0]),
         Parameter('pid.trajectory_positions', value=[0.0, 0.0, 0.0, 5.0, 0.0, 0.0])])
@@ -202,16 +148,15 @@ def test_atomic_set_is_validated_as_a_whole(rig):
 
 def test_live_parameters_change_the_running_simulation(rig):
     """density, pid.* and a publishing rate set on the running node take effect at once."""
-    factory, executor, client = rig
-    node = factory({'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
-                    'hydrostatics.method': 'clipped'})
+    node = rig.node(FAST, {'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
+                           'hydrostatics.method': 'clipped'})
     grids = []
-    client.create_subscription(Image, 'wave_height', grids.append, STATE_QOS)
-    equilibrium = client.create_client(Trigger, '/ship_sim/find_equilibrium')
+    rig.client.create_subscription(Image, 'wave_height', grids.append, STATE_QOS)
+    equilibrium = rig.client.create_client(Trigger, '/ship_sim/find_equilibrium')
     # density: the calm-water rest now displaces 500 kg of water twice as dense (Archimedes,
     # measured with this file's own clipping, not ship_sim's).
     assert node.set_parameters([Parameter('density', value=2040.0)])[0].successful
-    assert call(executor, equilibrium, Trigger.Request()).success
+    assert rig.call(equilibrium, Trigger.Request()).success
     state, hull = node.simulation.state, node.simulation.hull
     world = telemetry.world_points(hull.vertices, hull.center_of_mass, state.position,
                                    state.orientation)
@@ -223,25 +168,24 @@ def test_live_parameters_change_the_running_simulation(rig):
         Parameter('pid.enabled', value=True), Parameter('pid.mass_normalized', value=True),
         Parameter('pid.kp', value=[4.0, 4.0, 0.0]), Parameter('pid.kd', value=[4.0, 4.0, 0.0]),
         Parameter('pid.target_position', value=[float(v) for v in goal])]).successful
-    assert spin_until(
-        executor, lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
-                           and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
+    assert rig.spin_until(
+        lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
+                 and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
     # wave_height_rate: 0 (never) -> 20 Hz starts the grid.
-    spin_until(executor, lambda: False, 0.5)
+    rig.spin_for(0.5)
     assert not grids
     assert node.set_parameters([Parameter('wave_height_rate', value=20.0)])[0].successful
-    assert spin_until(executor, lambda: len(grids) >= 2, 60.0)
+    assert rig.spin_until(lambda: len(grids) >= 2, 60.0)
 
 
 # ------------------------------------------------------------------------------ topics
 def test_the_node_offers_exactly_the_topic_table(rig):
     """Publishers and subscriptions in the ROS graph = ship_sim.ros.topics (names, types, QoS)."""
-    factory, executor, client = rig
-    node = factory()
+    node = rig.node(FAST)
     expected = {('/' + t.name.lstrip('/'), t.type) for t in PUBLISHED}
     if importlib.util.find_spec('tf2_msgs') is None:   # tools/build_tf2_msgs.py did not run
         expected -= {('/tf', 'tf2_msgs/msg/TFMessage'), ('/tf_static', 'tf2_msgs/msg/TFMessage')}
-    assert spin_until(executor, lambda: expected <= _graph_topics(node, 'publisher'), 30.0)
+    assert rig.spin_until(lambda: expected <= _graph_topics(node, 'publisher'), 30.0)
     published = _graph_topics(node, 'publisher') - {
         ('/parameter_events', 'rcl_interfaces/msg/ParameterEvent'),
         ('/rosout', 'rcl_interfaces/msg/Log')}
@@ -264,19 +208,18 @@ def _graph_topics(node, kind):
 
 
 def test_state_topics_and_wave_grid_match_the_ocean(rig):
-    factory, executor, client = rig
-    node = factory({'wave_height_rate': 20.0, 'hull_rate': 20.0, 'real_time_factor': 1.0,
-                    'ocean.significant_wave_height': 0.54})
+    node = rig.node(FAST, {'wave_height_rate': 20.0, 'hull_rate': 20.0, 'real_time_factor': 1.0,
+                           'ocean.significant_wave_height': 0.54})
     got = {}
-    client.create_subscription(Image, 'wave_height', lambda m: got.setdefault('grid', m),
-                               STATE_QOS)
-    client.create_subscription(MapMetaData, 'wave_height/info',
-                               lambda m: got.setdefault('info', m), LATCHED_QOS)
-    client.create_subscription(PoseStamped, 'pose', lambda m: got.setdefault('pose', m),
-                               STATE_QOS)
-    client.create_subscription(Marker, 'hull', lambda m: got.__setitem__('hull', m),
-                               LATCHED_QOS)
-    assert spin_until(executor, lambda: {'grid', 'info', 'pose', 'hull'} <= set(got), 240.0)
+    rig.client.create_subscription(Image, 'wave_height', lambda m: got.setdefault('grid', m),
+                                   STATE_QOS)
+    rig.client.create_subscription(MapMetaData, 'wave_height/info',
+                                   lambda m: got.setdefault('info', m), LATCHED_QOS)
+    rig.client.create_subscription(PoseStamped, 'pose', lambda m: got.setdefault('pose', m),
+                                   STATE_QOS)
+    rig.client.create_subscription(Marker, 'hull', lambda m: got.__setitem__('hull', m),
+                                   LATCHED_QOS)
+    assert rig.spin_until(lambda: {'grid', 'info', 'pose', 'hull'} <= set(got), 240.0)
     info, grid = got['info'], got['grid']
     ocean = node.simulation.ocean
     assert (info.width, info.height) == (64, 64)
@@ -296,7 +239,7 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
 
     # The hull marker (REP 105): the render mesh in mesh coordinates, in base_link, identity
     # pose, frame-locked, so that TF moves it at pose rate (test/ros/test_markers.py has more).
-    spin_until(executor, lambda: got.get('hull') is not None, 240.0)
+    rig.spin_until(lambda: got.get('hull') is not None, 240.0)
     marker = got['hull']
     assert marker.type == Marker.TRIANGLE_LIST and marker.frame_locked
     assert marker.header.frame_id == node.config['child_frame_id'] == 'base_link'
@@ -310,10 +253,9 @@ def test_state_topics_and_wave_grid_match_the_ocean(rig):
 
 
 def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
-    factory, executor, client = rig
-    node = factory(QUICK_PID)
-    pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
-    assert spin_until(executor, lambda: pose_pub.get_subscription_count() > 0, 240.0)
+    node = rig.node(FAST, QUICK_PID)
+    pose_pub = rig.client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+    assert rig.spin_until(lambda: pose_pub.get_subscription_count() > 0, 240.0)
 
     def send(x, y, z, quaternion=(0.0, 0.0, 0.0, 1.0), frame='odom'):
         msg = PoseStamped()
@@ -327,17 +269,16 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     bad = [(math.nan, 0.0, 0.0), (1e300, 0.0, 0.0), (5.0, 0.0, 0.0, (0.0, 0.0, 0.0, 0.0)),
            (5.0, 0.0, 0.0, (0.0, 0.0, 0.0, 1.0), 'map')]
     for count, args in enumerate(bad, start=1):
-        assert spin_until(
-            executor, lambda: (send(*args), node.statistics.rejected_targets >= count)[1], 20.0)
-    end = time.monotonic() + 1.0   # let copies still in flight arrive
-    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+        assert rig.spin_until(
+            lambda: (send(*args), node.statistics.rejected_targets >= count)[1], 20.0)
+    rig.spin_for(1.0)              # let copies still in flight arrive
     rejected = node.statistics.rejected_targets
     # warned about, throttled (rclpy logs to stderr): one sentence, fewer lines than rejections
     warnings = [line for line in capfd.readouterr().err.splitlines()
                 if 'rejected targets so far' in line]
     assert 1 <= len(warnings) < rejected, warnings
     assert 'target_pose' in warnings[0]
-    spin_until(executor, lambda: node.simulation.state.time > 5.0, 240.0)
+    rig.spin_until(lambda: node.simulation.state.time > 5.0, 240.0)
     assert node.statistics.rejected_targets == rejected            # counted once each, no more
     assert np.all(np.isfinite(node.simulation.state.position))
     assert abs(node.simulation.state.position[0]) < 0.2  # still at its start
@@ -346,17 +287,16 @@ def test_targets_move_the_ship_and_invalid_ones_are_ignored(rig, capfd):
     start = node.simulation.state.position.copy()
     goal = start + np.array([10.0, 0.0, 0.0])
     send(*goal)
-    assert spin_until(
-        executor, lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
-                           and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
+    assert rig.spin_until(
+        lambda: (np.linalg.norm(node.simulation.state.position[:2] - goal[:2]) < 0.3
+                 and np.linalg.norm(node.simulation.state.velocity[:2]) < 0.2), 240.0)
     assert node.statistics.rejected_targets == rejected
 
 
 def test_target_yaw_steers_the_heading(rig):
-    factory, executor, client = rig
-    node = factory(dict(QUICK_PID, **{'pid.heading.enabled': True, 'pid.heading.kp': 4.0,
-                                      'pid.heading.kd': 4.0}))
-    pose_pub = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+    node = rig.node(FAST, dict(QUICK_PID, **{'pid.heading.enabled': True, 'pid.heading.kp': 4.0,
+                                             'pid.heading.kd': 4.0}))
+    pose_pub = rig.client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
     msg = PoseStamped()
     msg.header.frame_id = 'odom'
     (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
@@ -366,59 +306,57 @@ def test_target_yaw_steers_the_heading(rig):
         pose_pub.publish(msg)
         yaw = rotation.yaw_from_quaternion(node.simulation.state.orientation)
         return abs(yaw - math.pi / 2) < 0.05
-    assert spin_until(executor, heading_north, 240.0)
+    assert rig.spin_until(heading_north, 240.0)
 
 
 def test_velocity_target_and_timeout(rig):
-    factory, executor, client = rig
-    node = factory(dict(QUICK_PID, **{'pid.kp': [0.0, 0.0, 0.0], 'pid.target_timeout': 0.5,
-                                      'real_time_factor': 4.0}))
-    twist_pub = client.create_publisher(Twist, 'target_velocity', TARGET_QOS)
-    assert spin_until(executor, lambda: twist_pub.get_subscription_count() > 0, 240.0)
+    node = rig.node(FAST, dict(QUICK_PID, **{'pid.kp': [0.0, 0.0, 0.0], 'pid.target_timeout': 0.5,
+                                             'real_time_factor': 4.0}))
+    twist_pub = rig.client.create_publisher(Twist, 'target_velocity', TARGET_QOS)
+    assert rig.spin_until(lambda: twist_pub.get_subscription_count() > 0, 240.0)
     msg = Twist()
     msg.linear.y = 1.0
 
     def moving_north():
         twist_pub.publish(msg)
         return node.simulation.state.velocity[1] > 0.9
-    assert spin_until(executor, moving_north, 240.0)
+    assert rig.spin_until(moving_north, 240.0)
     # No refresh: after pid.target_timeout the parameter target (0 m/s) is back.
-    assert spin_until(executor, lambda: abs(node.simulation.state.velocity[1]) < 0.1, 240.0)
+    assert rig.spin_until(lambda: abs(node.simulation.state.velocity[1]) < 0.1, 240.0)
 
     # The stamped variant: a wrong frame is refused, the right one steers.
-    stamped_pub = client.create_publisher(TwistStamped, 'target_velocity_stamped', TARGET_QOS)
-    assert spin_until(executor, lambda: stamped_pub.get_subscription_count() > 0, 240.0)
+    stamped_pub = rig.client.create_publisher(TwistStamped, 'target_velocity_stamped', TARGET_QOS)
+    assert rig.spin_until(lambda: stamped_pub.get_subscription_count() > 0, 240.0)
     stamped = TwistStamped()
     stamped.header.frame_id = 'base_link'
     stamped.twist.linear.x = -1.0
-    assert spin_until(executor, lambda: (stamped_pub.publish(stamped),
-                                         node.statistics.rejected_targets > 0)[1], 240.0)
+    assert rig.spin_until(lambda: (stamped_pub.publish(stamped),
+                                   node.statistics.rejected_targets > 0)[1], 240.0)
     stamped.header.frame_id = 'odom'
 
     def moving_west():
         stamped_pub.publish(stamped)
         return node.simulation.state.velocity[0] < -0.9
-    assert spin_until(executor, moving_west, 240.0)
+    assert rig.spin_until(moving_west, 240.0)
 
 
 def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
-    factory, executor, client = rig
     statuses = []
-    client.create_subscription(DiagnosticArray, '/diagnostics',
-                               lambda m: statuses.extend(m.status), STATE_QOS)
-    node = factory({'real_time_factor': 2.0, 'status_period': 0.5})
-    spin_until(executor, lambda: node.simulation.state.frame > 0, 240.0)
+    rig.client.create_subscription(DiagnosticArray, '/diagnostics',
+                                   lambda m: statuses.extend(m.status), STATE_QOS)
+    node = rig.node(FAST, {'real_time_factor': 2.0, 'status_period': 0.5})
+    rig.spin_until(lambda: node.simulation.state.frame > 0, 240.0)
     sim0, wall0 = node.simulation.state.time, time.monotonic()
     frames = []
     end = wall0 + 3.0
     while time.monotonic() < end:
-        executor.spin_once(timeout_sec=0.02)
+        rig.executor.spin_once(timeout_sec=0.02)
         frames.append(node.simulation.state.frame)
         # never ahead of wall time x rtf (one frame of slack for the tick in progress)
         assert node.simulation.state.time - sim0 <= 2.0 * (time.monotonic() - wall0) + 0.05
     achieved = (node.simulation.state.time - sim0) / (time.monotonic() - wall0)
     assert 1.5 < achieved <= 2.05
-    assert spin_until(executor, lambda: any(
+    assert rig.spin_until(lambda: any(
         kv.key == 'real_time_factor' for st in statuses for kv in st.values), 10.0)
     assert statuses[-1].name == '/ship_sim: simulation'
 
@@ -427,7 +365,7 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     frames = []
     end = time.monotonic() + 3.0
     while time.monotonic() < end:
-        executor.spin_once(timeout_sec=0.02)
+        rig.executor.spin_once(timeout_sec=0.02)
         frames.append(node.simulation.state.frame)
     assert node.statistics.lag_events >= 1
     assert len(statuses) and any(st.level == DiagnosticStatus.WARN for st in statuses)
@@ -441,35 +379,25 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     assert steps.min() >= 0 and node.simulation.state.time < 1000.0 * 3.0
 
 
-def test_use_sim_time_does_not_deadlock(ros_context):
+def test_use_sim_time_does_not_deadlock(rig):
     """The node publishes /clock and may itself run on it: its stepping timer is steady."""
-    config = Config(dict(FAST, real_time_factor=2.0))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config) + [
-        Parameter('use_sim_time', value=True)])
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    try:
-        assert spin_until(executor, lambda: node.simulation.state.time >= 1.0, 240.0)
-        # The node's ROS clock now follows the /clock it publishes itself.
-        assert spin_until(executor, lambda: node.get_clock().now().nanoseconds >= 5e8, 60.0)
-        assert node.get_clock().now().nanoseconds <= node.simulation.state.time * 1e9 + 1
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
+    node = rig.node(FAST, {'real_time_factor': 2.0},
+                    parameter_overrides=[Parameter('use_sim_time', value=True)])
+    assert rig.spin_until(lambda: node.simulation.state.time >= 1.0, 240.0)
+    # The node's ROS clock now follows the /clock it publishes itself.
+    assert rig.spin_until(lambda: node.get_clock().now().nanoseconds >= 5e8, 60.0)
+    assert node.get_clock().now().nanoseconds <= node.simulation.state.time * 1e9 + 1
 
 
 def test_instability_is_never_published(rig):
-    factory, executor, client = rig
     poses = []
-    client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
+    rig.client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
     # A PID far too stiff for one sub-step per frame: leapfrog blows up within a few frames.
-    node = factory({'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': 1.0e6,
-                    'pid.target_position': [5.0, 0.0, 0.0], 'solver.substeps': 1,
-                    'solver.method': 'leapfrog', 'on_instability': 'pause'})
-    assert spin_until(executor, lambda: node.paused, 240.0)
-    end = time.monotonic() + 0.5
-    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    node = rig.node(FAST, {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': 1.0e6,
+                           'pid.target_position': [5.0, 0.0, 0.0], 'solver.substeps': 1,
+                           'solver.method': 'leapfrog', 'on_instability': 'pause'})
+    assert rig.spin_until(lambda: node.paused, 240.0)
+    rig.spin_for(0.5)
     good = node.simulation.state   # the last good frame was restored
     assert np.all(np.isfinite(good.position)) and np.linalg.norm(good.velocity) < 1e3
     assert poses
@@ -480,49 +408,46 @@ def test_instability_is_never_published(rig):
     assert node.set_parameters([Parameter('on_instability', value='reset')])[0].successful
     assert node.set_parameters([Parameter('pid.kp', value=[4.0, 4.0, 0.0])])[0].successful
     node.paused = False
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 240.0)
+    assert rig.spin_until(lambda: node.simulation.state.frame >= 5, 240.0)
 
 
 # ------------------------------------------------------------------------------ services
 def test_pause_step_reset_services(rig):
-    factory, executor, client = rig
     # As fast as possible: the services must still be served between stepping slices.
-    node = factory({'real_time_factor': 0.0, 'ship.initial_position': [1.0, 2.0, 0.0]})
-    paused = client.create_client(SetBool, '/ship_sim/set_paused')
-    step = client.create_client(Trigger, '/ship_sim/step')
-    reset = client.create_client(Trigger, '/ship_sim/reset')
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 10, 240.0)
+    node = rig.node(FAST, {'real_time_factor': 0.0, 'ship.initial_position': [1.0, 2.0, 0.0]})
+    paused = rig.client.create_client(SetBool, '/ship_sim/set_paused')
+    step = rig.client.create_client(Trigger, '/ship_sim/step')
+    reset = rig.client.create_client(Trigger, '/ship_sim/reset')
+    assert rig.spin_until(lambda: node.simulation.state.frame >= 10, 240.0)
 
     started = time.monotonic()
-    refused = call(executor, step, Trigger.Request())
+    refused = rig.call(step, Trigger.Request())
     assert time.monotonic() - started < 10.0
     assert not refused.success and 'paused' in refused.message
 
-    assert call(executor, paused, SetBool.Request(data=True)).success
+    assert rig.call(paused, SetBool.Request(data=True)).success
     frame = node.simulation.state.frame
-    end = time.monotonic() + 1.0
-    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    rig.spin_for(1.0)
     assert node.simulation.state.frame == frame            # paused: time stands still
 
-    result = call(executor, step, Trigger.Request())
+    result = rig.call(step, Trigger.Request())
     assert result.success and node.simulation.state.frame == frame + 1
     assert node.simulation.state.time == pytest.approx((frame + 1) / 20.0)
 
-    result = call(executor, reset, Trigger.Request())
+    result = rig.call(reset, Trigger.Request())
     assert result.success
     state = node.simulation.state
     assert state.frame == 0 and state.time == 0.0
     np.testing.assert_allclose(state.position, [1.0, 2.0, 0.0])
-    assert call(executor, paused, SetBool.Request(data=False)).success
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 5, 240.0)
+    assert rig.call(paused, SetBool.Request(data=False)).success
+    assert rig.spin_until(lambda: node.simulation.state.frame >= 5, 240.0)
 
 
 def test_find_equilibrium_reports_the_archimedes_draft(rig):
-    factory, executor, client = rig
-    node = factory({'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
-                    'real_time_factor': 1.0, 'hydrostatics.method': 'clipped'})
-    service = client.create_client(Trigger, '/ship_sim/find_equilibrium')
-    result = call(executor, service, Trigger.Request())
+    node = rig.node(FAST, {'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
+                           'real_time_factor': 1.0, 'hydrostatics.method': 'clipped'})
+    service = rig.client.create_client(Trigger, '/ship_sim/find_equilibrium')
+    result = rig.call(service, Trigger.Request())
     assert result.success, result.message
     draft = float(result.message.split('draft ')[1].split(' m')[0])
     state, hull = node.simulation.state, node.simulation.hull

@@ -10,7 +10,6 @@
 * a bad configuration given to the ``ship_sim_node`` process: exit 2, one ``error:`` line.
 """
 import math
-import os
 import pathlib
 import subprocess
 import sys
@@ -23,17 +22,13 @@ pytest.importorskip('rclpy')
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped  # noqa: E402, I100
 from hypothesis import given, HealthCheck, settings, strategies as st  # noqa: E402
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
 from rclpy.exceptions import ParameterNotDeclaredException  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
-from ship_sim.config import Config, PARAMETERS  # noqa: E402
+from ship_sim.config import PARAMETERS  # noqa: E402
 from ship_sim.errors import ParameterError  # noqa: E402
 from ship_sim.ros import telemetry  # noqa: E402
 from ship_sim.ros.interfaces import TARGET_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -50,17 +45,8 @@ NASTY = st.one_of(
 
 
 @pytest.fixture
-def node_rig(ros_context):
-    config = Config(FAST_NODE)
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    try:
-        yield node, executor
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
+def node_rig(rig):
+    return rig.node(FAST_NODE), rig.executor
 
 
 def _spin_frames(node, executor, frames=3, timeout=20.0) -> None:
@@ -198,50 +184,38 @@ def test_node_refuses_velocity_targets_exactly_as_validated(node_rig):
     assert np.all(np.isfinite(node.simulation.state.velocity))
 
 
-def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(ros_context, capfd):
-    config = Config(dict(FAST_NODE, real_time_factor=1.0))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    sender = rclpy.create_node('flooder', context=ros_context)
-    publisher = sender.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(sender)
-    try:
-        end = time.monotonic() + 10.0
-        while node.count_subscribers('target_pose') == 0 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        while publisher.get_subscription_count() == 0 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        frame0 = node.simulation.state.frame
-        sent = 0
-        end = time.monotonic() + 2.0
-        while time.monotonic() < end:                # ~2 s of bad targets, 10 per spin
-            for _ in range(10):
-                msg = PoseStamped()
-                msg.pose.position.x = math.nan
-                msg.pose.orientation.w = 1.0
-                publisher.publish(msg)
-                sent += 1
-            executor.spin_once(timeout_sec=0.001)
-        for _ in range(50):
-            executor.spin_once(timeout_sec=0.01)
-        assert node.statistics.rejected_targets > 100, (node.statistics.rejected_targets, sent)
-        assert node.statistics.rejected_targets <= sent
-        assert node.simulation.state.frame > frame0 + 10     # it kept simulating
-        assert np.all(np.isfinite(node.simulation.state.position))
-    finally:
-        for item in (sender, node):
-            executor.remove_node(item)
-            item.destroy_node()
-        executor.shutdown()
+def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(rig, capfd):
+    node = rig.node(FAST_NODE, {'real_time_factor': 1.0})
+    publisher = rig.client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+    executor = rig.executor
+    end = time.monotonic() + 10.0
+    while node.count_subscribers('target_pose') == 0 and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.01)
+    while publisher.get_subscription_count() == 0 and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.01)
+    frame0 = node.simulation.state.frame
+    sent = 0
+    end = time.monotonic() + 2.0
+    while time.monotonic() < end:                # ~2 s of bad targets, 10 per spin
+        for _ in range(10):
+            msg = PoseStamped()
+            msg.pose.position.x = math.nan
+            msg.pose.orientation.w = 1.0
+            publisher.publish(msg)
+            sent += 1
+        executor.spin_once(timeout_sec=0.001)
+    for _ in range(50):
+        executor.spin_once(timeout_sec=0.01)
+    assert node.statistics.rejected_targets > 100, (node.statistics.rejected_targets, sent)
+    assert node.statistics.rejected_targets <= sent
+    assert node.simulation.state.frame > frame0 + 10     # it kept simulating
+    assert np.all(np.isfinite(node.simulation.state.position))
     err = capfd.readouterr().err
     warnings = [line for line in err.splitlines() if 'rejected targets so far' in line]
     assert 1 <= len(warnings) <= 2, err[-2000:]         # throttled: one per 5 s
 
 
-def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_domain, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_env, tmp_path):
     malformed = tmp_path / 'malformed.yaml'       # rcl parses it in rclpy.init (RCLError)
     malformed.write_text('/**:\n  ros__parameters:\n    density: [1, 2\n')
     for args, words in ((['-p', 'density:=-1.0'], "'density'"),
@@ -250,7 +224,7 @@ def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_domain
                         (['--params-file', str(malformed)], 'malformed.yaml'),
                         (['-p', 'density'], "'-p density'")):
         result = subprocess.run([sys.executable, '-m', 'ship_sim.ros.node', '--ros-args'] + args,
-                                env=env, cwd=ROOT, capture_output=True, text=True, timeout=120)
+                                env=ros_env, cwd=ROOT, capture_output=True, text=True, timeout=120)
         assert result.returncode == 2, (args, result.stderr)
         assert 'Traceback' not in result.stderr, result.stderr
         errors = [line for line in result.stderr.splitlines() if 'error:' in line]

@@ -6,11 +6,9 @@ settings of ``test/e2e/test_determinism.py``, where two runs are compared with e
 Real-time pacing decides how many frames run per wall second, never their content; that is
 why the node comparison steps by service (``docs/robustness.md``, "Determinism").
 """
-import os
 import pathlib
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -18,8 +16,6 @@ import pytest
 pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from ship_sim.config import Config  # noqa: E402
@@ -48,23 +44,14 @@ def _run(out: pathlib.Path) -> bytes:
     return (out / 'trajectory.csv').read_bytes()
 
 
-def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(
-        tmp_path, ros_context, ros_domain):
+def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(tmp_path, rig):
     reference = _run(tmp_path / 'run')
     center_of_mass = load_hull(Config(SETTINGS)).center_of_mass   # base_link = p - R c
     rows = np.loadtxt(tmp_path / 'run' / 'trajectory.csv', delimiter=',', skiprows=1)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    command = [sys.executable, '-m', 'ship_sim.ros.node', '--ros-args']
     node_settings = dict(SETTINGS, status_period=0.0, hull_rate=0.0, wave_height_rate=0.0,
                          real_time_factor=1.0)
-    for key, value in node_settings.items():
-        command += ['-p', f'{key}:={value}']
-    process = subprocess.Popen(command, env=env, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True)
-    client = rclpy.create_node('determinism_client', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(client)
+    process = rig.process(node_settings)
+    client = rig.client
     poses = {}
 
     def on_pose(msg: PoseStamped) -> None:
@@ -72,36 +59,17 @@ def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(
         p, q = msg.pose.position, msg.pose.orientation
         poses[frame] = np.array([p.x, p.y, p.z, q.x, q.y, q.z, q.w])
     client.create_subscription(PoseStamped, 'pose', on_pose, STATE_QOS)
-
-    def call(client_, request, timeout=60.0):
-        assert client_.wait_for_service(timeout_sec=timeout), 'node did not come up'
-        future = client_.call_async(request)
-        end = time.monotonic() + timeout
-        while not future.done() and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        assert future.done()
-        return future.result()
-    try:
-        paused = call(client.create_client(SetBool, '/ship_sim/set_paused'),
-                      SetBool.Request(data=True))
-        assert paused.success
-        assert call(client.create_client(Trigger, '/ship_sim/reset'), Trigger.Request()).success
-        step = client.create_client(Trigger, '/ship_sim/step')
-        for frame in range(1, FRAMES + 1):
-            reply = call(step, Trigger.Request())
-            assert reply.success and reply.message.startswith(f'frame {frame},'), reply.message
-        end = time.monotonic() + 10.0
-        while FRAMES not in poses and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-    finally:
-        client.destroy_node()
-        executor.shutdown()
-        process.terminate()
-        try:
-            _, errors = process.communicate(timeout=20)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            _, errors = process.communicate()
+    paused = rig.call(client.create_client(SetBool, '/ship_sim/set_paused'),
+                      SetBool.Request(data=True), timeout=60.0)
+    assert paused.success
+    assert rig.call(client.create_client(Trigger, '/ship_sim/reset'), Trigger.Request(),
+                    timeout=60.0).success
+    step = client.create_client(Trigger, '/ship_sim/step')
+    for frame in range(1, FRAMES + 1):
+        reply = rig.call(step, Trigger.Request(), timeout=60.0)
+        assert reply.success and reply.message.startswith(f'frame {frame},'), reply.message
+    rig.spin_until(lambda: FRAMES in poses, 10.0)
+    _, errors = process.stop(timeout=20.0)
     assert 'Traceback' not in errors, errors
     assert reference  # the run wrote something
     for frame in (FRAMES // 2, FRAMES):

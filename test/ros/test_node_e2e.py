@@ -6,12 +6,8 @@ the client receives every state topic, the wave grid and /clock, drives the ship
 target, is refused a bad parameter, pauses, resets, and finally stops the node with Ctrl-C.
 """
 import math
-import os
 import pathlib
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
 
@@ -23,8 +19,6 @@ import numpy as np  # noqa: E402
 from rcl_interfaces.msg import (  # noqa: E402
     Parameter as ParameterMsg, ParameterType, ParameterValue)
 from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
@@ -36,37 +30,8 @@ from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS, TARGET_QOS  # noqa: 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def node_command():
-    script = pathlib.Path(sys.executable).parent / 'ship_sim_node'
-    if script.exists():
-        return [str(script)]
-    return [sys.executable, '-m', 'ship_sim.ros.node']  # pragma: no cover - no console script
-
-
 def seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
-
-
-def spin_until(executor, predicate, timeout):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        executor.spin_once(timeout_sec=0.05)
-    return bool(predicate())
-
-
-def spin_for(executor, duration):
-    end = time.monotonic() + duration
-    while time.monotonic() < end:
-        executor.spin_once(timeout_sec=0.05)
-
-
-def call(executor, client, request, timeout=30.0):
-    assert client.wait_for_service(timeout_sec=timeout), client.srv_name
-    future = client.call_async(request)
-    assert spin_until(executor, future.done, timeout), client.srv_name
-    return future.result()
 
 
 def double(name, value):
@@ -80,11 +45,8 @@ def integer(name, value):
 
 
 @pytest.fixture
-def node_process(ros_domain, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    command = node_command() + [
-        '--ros-args',
+def node_process(rig):
+    return rig.process(script='ship_sim_node', args=[
         '--params-file', str(ROOT / 'config' / 'torus.yaml'),
         '--params-file', str(ROOT / 'config' / 'sea_mild.yaml'),
         '-p', 'ocean.grid_size:=64', '-p', 'solver.substeps:=20',
@@ -92,28 +54,11 @@ def node_process(ros_domain, tmp_path):
         '-p', 'pid.enabled:=true', '-p', 'pid.mass_normalized:=true',
         '-p', 'pid.kp:=[4.0, 4.0, 0.0]', '-p', 'pid.kd:=[4.0, 4.0, 0.0]',
         '-p', 'real_time_factor:=3.0', '-p', 'wave_height_rate:=5.0',
-        '-p', 'status_period:=1.0']
-    log = open(tmp_path / 'node.log', 'w+')
-    process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log,
-                               stderr=subprocess.STDOUT)
-    try:
-        yield process, log
-    finally:
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-            try:
-                process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-        log.close()
+        '-p', 'status_period:=1.0'])
 
 
-def test_console_script_over_dds(node_process, ros_context):
-    process, log = node_process
-    client = rclpy.create_node('e2e_client', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(client)
+def test_console_script_over_dds(rig, node_process):
+    process, client = node_process, rig.client
     latest = {}
 
     def keep(name):
@@ -132,121 +77,96 @@ def test_console_script_over_dds(node_process, ros_context):
     get_parameters = client.create_client(GetParameters, '/ship_sim/get_parameters')
     set_paused = client.create_client(SetBool, '/ship_sim/set_paused')
     reset = client.create_client(Trigger, '/ship_sim/reset')
+    wanted = {'pose', 'twist', 'odom', 'wrench', 'wave_height', 'info', 'clock'}
+    # generous: start-up compiles the kernel when its cache is stale (minutes when loaded)
+    assert rig.spin_until(lambda: wanted <= set(latest) or not process.running(),
+                          600.0), f'missing {wanted - set(latest)}:\n{process.output()}'
+    assert process.running(), process.output()
 
-    def output():
-        log.flush()
-        log.seek(0)
-        return log.read()
-    try:
-        wanted = {'pose', 'twist', 'odom', 'wrench', 'wave_height', 'info', 'clock'}
-        assert spin_until(executor, lambda: wanted <= set(latest) or process.poll() is not None,
-                          150.0), f'missing {wanted - set(latest)}:\n{output()}'
-        assert process.poll() is None, output()
+    # --- what arrives --------------------------------------------------------------------
+    pose, odom, grid, info = latest['pose'], latest['odom'], latest['wave_height'], \
+        latest['info']
+    assert pose.header.frame_id == 'odom' and odom.header.frame_id == 'odom'
+    assert odom.child_frame_id == 'base_link'
+    assert (grid.width, grid.height, grid.encoding) == (64, 64, '32FC1')
+    assert len(grid.data) == 64 * 64 * 4 and (info.width, info.height) == (64, 64)
+    assert info.resolution == pytest.approx(400.0 / 64)
+    assert all(math.isfinite(v) for v in (pose.pose.position.x, pose.pose.position.z))
+    assert abs(latest['wrench'].wrench.force.z) > 0.0
+    assert rig.spin_until(lambda: seconds(latest['clock'].clock) > 0.2, 240.0)
 
-        # --- what arrives --------------------------------------------------------------------
-        pose, odom, grid, info = latest['pose'], latest['odom'], latest['wave_height'], \
-            latest['info']
-        assert pose.header.frame_id == 'odom' and odom.header.frame_id == 'odom'
-        assert odom.child_frame_id == 'base_link'
-        assert (grid.width, grid.height, grid.encoding) == (64, 64, '32FC1')
-        assert len(grid.data) == 64 * 64 * 4 and (info.width, info.height) == (64, 64)
-        assert info.resolution == pytest.approx(400.0 / 64)
-        assert all(math.isfinite(v) for v in (pose.pose.position.x, pose.pose.position.z))
-        assert abs(latest['wrench'].wrench.force.z) > 0.0
-        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.2, 240.0)
+    # --- a refused parameter, then an accepted one --------------------------------------
+    refused = rig.call(set_parameters, SetParameters.Request(parameters=[
+        double('density', -5.0), integer('ocean.seed', 9)]))
+    assert [r.successful for r in refused.results] == [False, False]
+    assert all(r.reason for r in refused.results)
+    accepted = rig.call(set_parameters, SetParameters.Request(
+        parameters=[double('damping.angular', 0.001)]))
+    assert accepted.results[0].successful
+    values = rig.call(get_parameters, GetParameters.Request(
+        names=['density', 'damping.angular', 'ocean.seed'])).values
+    assert [values[0].double_value, values[1].double_value, values[2].integer_value] == \
+        [1020.0, 0.001, 1]
 
-        # --- a refused parameter, then an accepted one --------------------------------------
-        refused = call(executor, set_parameters, SetParameters.Request(parameters=[
-            double('density', -5.0), integer('ocean.seed', 9)]))
-        assert [r.successful for r in refused.results] == [False, False]
-        assert all(r.reason for r in refused.results)
-        accepted = call(executor, set_parameters, SetParameters.Request(
-            parameters=[double('damping.angular', 0.001)]))
-        assert accepted.results[0].successful
-        values = call(executor, get_parameters, GetParameters.Request(
-            names=['density', 'damping.angular', 'ocean.seed'])).values
-        assert [values[0].double_value, values[1].double_value, values[2].integer_value] == \
-            [1020.0, 0.001, 1]
+    # --- a target 10 m away: the ship gets there -----------------------------------------
+    start = latest['pose'].pose.position
+    goal = np.array([start.x + 10.0, start.y, start.z])
+    target = PoseStamped()
+    target.header.frame_id = 'odom'
+    target.pose.position.x, target.pose.position.y, target.pose.position.z = goal
+    target.pose.orientation.w = 1.0
 
-        # --- a target 10 m away: the ship gets there -----------------------------------------
-        start = latest['pose'].pose.position
-        goal = np.array([start.x + 10.0, start.y, start.z])
-        target = PoseStamped()
-        target.header.frame_id = 'odom'
-        target.pose.position.x, target.pose.position.y, target.pose.position.z = goal
-        target.pose.orientation.w = 1.0
-
-        def arrived():
-            target_pub.publish(target)
-            p = latest['pose'].pose.position
-            return math.hypot(p.x - goal[0], p.y - goal[1]) < 0.5
-        assert spin_until(executor, arrived, 240.0), output()
-
-        # --- pause stops simulated time --------------------------------------------------------
-        assert call(executor, set_paused, SetBool.Request(data=True)).success
-        spin_for(executor, 0.5)
-        paused_at = seconds(latest['clock'].clock)
-        pose_at = seconds(latest['pose'].header.stamp)
-        spin_for(executor, 1.5)
-        assert seconds(latest['clock'].clock) == paused_at
-        assert seconds(latest['pose'].header.stamp) == pose_at
-
-        # --- reset returns the ship (and time) to the start ------------------------------------
-        assert call(executor, reset, Trigger.Request()).success
-        assert spin_until(executor, lambda: seconds(latest['pose'].header.stamp) == 0.0, 240.0)
+    def arrived():
+        target_pub.publish(target)
         p = latest['pose'].pose.position
-        # torus.yaml's initial centre of mass; base_link (the mesh origin) is the torus' centre
-        # of mass to rounding (its computed centre of mass is ~1e-17 m off the origin)
-        assert np.allclose((p.x, p.y, p.z), (0.0, 0.0, 0.0), rtol=0.0, atol=1e-12)
-        assert call(executor, set_paused, SetBool.Request(data=False)).success
-        assert spin_until(executor, lambda: seconds(latest['clock'].clock) > 0.5, 240.0)
-    finally:
-        executor.remove_node(client)
-        client.destroy_node()
-        executor.shutdown()
+        return math.hypot(p.x - goal[0], p.y - goal[1]) < 0.5
+    assert rig.spin_until(arrived, 240.0), process.output()
+
+    # --- pause stops simulated time --------------------------------------------------------
+    assert rig.call(set_paused, SetBool.Request(data=True)).success
+    rig.spin_for(0.5)
+    paused_at = seconds(latest['clock'].clock)
+    pose_at = seconds(latest['pose'].header.stamp)
+    rig.spin_for(1.5)
+    assert seconds(latest['clock'].clock) == paused_at
+    assert seconds(latest['pose'].header.stamp) == pose_at
+
+    # --- reset returns the ship (and time) to the start ------------------------------------
+    assert rig.call(reset, Trigger.Request()).success
+    assert rig.spin_until(lambda: seconds(latest['pose'].header.stamp) == 0.0, 240.0)
+    p = latest['pose'].pose.position
+    # torus.yaml's initial centre of mass; base_link (the mesh origin) is the torus' centre
+    # of mass to rounding (its computed centre of mass is ~1e-17 m off the origin)
+    assert np.allclose((p.x, p.y, p.z), (0.0, 0.0, 0.0), rtol=0.0, atol=1e-12)
+    assert rig.call(set_paused, SetBool.Request(data=False)).success
+    assert rig.spin_until(lambda: seconds(latest['clock'].clock) > 0.5, 240.0)
 
     # --- Ctrl-C: a clean exit -----------------------------------------------------------------
-    process.send_signal(signal.SIGINT)
-    assert process.wait(timeout=30) == 0, output()
-    text = output()
+    returncode, text = process.stop(signal.SIGINT, timeout=30.0)
+    assert returncode == 0, text
     assert 'rtf = ' in text and 'Traceback' not in text, text
 
 
-def test_console_script_refuses_a_bad_configuration(ros_domain):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    result = subprocess.run(
-        node_command() + ['--ros-args', '-p', 'ocean.grid_size:=100', '-p', 'densty:=1000.0'],
-        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
-    assert result.returncode == 2, result.stdout + result.stderr
-    assert "'densty'" in result.stderr                        # a typo is named
-    errors = [line for line in result.stderr.splitlines() if 'error:' in line]
+def test_console_script_refuses_a_bad_configuration(rig):
+    process = rig.process(script='ship_sim_node',
+                          args=['-p', 'ocean.grid_size:=100', '-p', 'densty:=1000.0'])
+    returncode, output = process.stop(None, timeout=120.0)
+    assert returncode == 2, output
+    assert "'densty'" in output                        # a typo is named
+    errors = [line for line in output.splitlines() if 'error:' in line]
     assert errors == ["ship_sim_node: error: parameter 'ocean.grid_size' expects a power of "
-                      'two, got 100.'], result.stderr
-    assert 'Traceback' not in result.stderr
+                      'two, got 100.'], output
+    assert 'Traceback' not in output
 
 
-def test_console_script_exits_cleanly_on_external_shutdown(ros_domain, tmp_path):
+def test_console_script_exits_cleanly_on_external_shutdown(rig):
     """SIGTERM (what a launch system or ``kill`` sends) shuts rclpy down: exit 0, no traceback."""
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    log_path = tmp_path / 'node.log'
-    with open(log_path, 'w') as log:
-        process = subprocess.Popen(
-            node_command() + ['--ros-args', '-p', 'ocean.grid_size:=64',
-                              '-p', 'solver.substeps:=20', '-p', 'status_period:=0.5'],
-            cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
-        try:
-            end = time.monotonic() + 120.0
-            while ('rtf = ' not in log_path.read_text() and process.poll() is None
-                   and time.monotonic() < end):
-                time.sleep(0.1)
-            assert process.poll() is None, log_path.read_text()
-            assert 'rtf = ' in log_path.read_text()   # running: it printed a status line
-            process.send_signal(signal.SIGTERM)
-            assert process.wait(timeout=30) == 0, log_path.read_text()
-        finally:
-            if process.poll() is None:
-                process.kill()
-                process.wait()
-    assert 'Traceback' not in log_path.read_text(), log_path.read_text()
+    process = rig.process(script='ship_sim_node', args=[
+        '-p', 'ocean.grid_size:=64', '-p', 'solver.substeps:=20', '-p', 'status_period:=0.5'])
+    assert rig.spin_until(lambda: 'rtf = ' in process.output() or not process.running(),
+                          600.0)
+    assert process.running(), process.output()
+    assert 'rtf = ' in process.output()   # running: it printed a status line
+    returncode, output = process.stop(signal.SIGTERM, timeout=30.0)
+    assert returncode == 0, output
+    assert 'Traceback' not in output, output

@@ -8,10 +8,6 @@ the published poses finite and below the guard's height limit.
 """
 from dataclasses import replace
 import math
-import os
-import pathlib
-import subprocess
-import sys
 import time
 
 import numpy as np
@@ -21,17 +17,13 @@ pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped  # noqa: E402, I100
 import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 import rclpy.parameter  # noqa: E402
 
-from ship_sim.config import Config  # noqa: E402
 from ship_sim.dynamics import guard  # noqa: E402
 from ship_sim.dynamics import kernel  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides, WARN_PERIOD  # noqa: E402
+from ship_sim.ros.parameters import WARN_PERIOD  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 # The settings of test/unit/test_guard.py.
 CHEAP = {'ocean.grid_size': 64, 'solver.substeps': 20}
 BLOW_UP = {'ocean.grid_size': 64, 'ship.mass': 1.0, 'solver.substeps': 2,
@@ -39,11 +31,6 @@ BLOW_UP = {'ocean.grid_size': 64, 'ship.mass': 1.0, 'solver.substeps': 2,
 NODE_FAST = {'status_period': 0.0, 'real_time_factor': 0.0, 'hull_rate': 0.0,
              'wave_height_rate': 0.0}
 G = 9.8
-
-
-def _blow_up_node(context, action):
-    config = Config(dict(BLOW_UP, **NODE_FAST, on_instability=action))
-    return ShipSimNode(context=context, parameter_overrides=parameter_overrides(config))
 
 
 def _wait_for_match(node, listener, topic='pose', timeout=30.0):
@@ -60,55 +47,37 @@ def _wait_for_match(node, listener, topic='pose', timeout=30.0):
     pytest.fail(f'{topic}: publisher and subscriber did not match within {timeout:g} s')
 
 
-def _spin(executor, predicate, timeout=60.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end and not predicate():
-        executor.spin_once(timeout_sec=0.01)
-    return predicate()
-
-
 @pytest.mark.parametrize('action', ['pause', 'hold', 'reset'])
-def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
-    node = _blow_up_node(ros_context, action)
-    listener = rclpy.create_node('guard_listener', context=ros_context)
+def test_node_never_publishes_a_blown_up_state(rig, action, capfd):
+    node = rig.node(BLOW_UP, NODE_FAST, {'on_instability': action})
+    listener = rig.client
     poses = []
     listener.create_subscription(
         PoseStamped, 'pose', lambda msg: poses.append(
             (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, msg.pose.position.x,
              msg.pose.position.y, msg.pose.position.z, msg.pose.orientation.w)), STATE_QOS)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(listener)
-    try:
-        _wait_for_match(node, listener)
-        began = time.monotonic()
-        if action == 'reset':   # stamps go back to 0 after each blow-up, again and again
-            assert _spin(executor, lambda: node.statistics.instabilities >= 3)
-            assert any(b[0] < a[0] for a, b in zip(poses, poses[1:]))
-        elif action == 'pause':
-            assert _spin(executor, lambda: node.paused)
-        else:
-            assert _spin(executor, lambda: node.instability is not None)
-            assert 'rose to' in node.instability or 'speed' in node.instability
-        frame = node.simulation.state.frame
-        end = time.monotonic() + 1.0
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        if action != 'reset':                       # held at the last good frame
-            assert node.simulation.state.frame == frame
-            assert max(p[0] for p in poses) <= frame / 20.0 + 1e-9
-        assert len(poses) > 10
-        values = np.array(poses)
-        assert np.all(np.isfinite(values))
-        bounds = guard.limits(guard.hull_size(node.simulation.hull.vertices), G)
-        assert np.all(values[:, 3] < bounds.height)
-        elapsed = time.monotonic() - began
-        instabilities = node.statistics.instabilities
-    finally:
-        for item in (listener, node):
-            executor.remove_node(item)
-            item.destroy_node()
-        executor.shutdown()
+    _wait_for_match(node, listener)
+    began = time.monotonic()
+    if action == 'reset':   # stamps go back to 0 after each blow-up, again and again
+        assert rig.spin_until(lambda: node.statistics.instabilities >= 3)
+        assert any(b[0] < a[0] for a, b in zip(poses, poses[1:]))
+    elif action == 'pause':
+        assert rig.spin_until(lambda: node.paused)
+    else:
+        assert rig.spin_until(lambda: node.instability is not None)
+        assert 'rose to' in node.instability or 'speed' in node.instability
+    frame = node.simulation.state.frame
+    rig.spin_for(1.0)
+    if action != 'reset':                       # held at the last good frame
+        assert node.simulation.state.frame == frame
+        assert max(p[0] for p in poses) <= frame / 20.0 + 1e-9
+    assert len(poses) > 10
+    values = np.array(poses)
+    assert np.all(np.isfinite(values))
+    bounds = guard.limits(guard.hull_size(node.simulation.hull.vertices), G)
+    assert np.all(values[:, 3] < bounds.height)
+    elapsed = time.monotonic() - began
+    instabilities = node.statistics.instabilities
     logged = [line for line in capfd.readouterr().err.splitlines()
               if f"on_instability = '{action}'" in line]
     if action == 'reset':
@@ -120,90 +89,49 @@ def test_node_never_publishes_a_blown_up_state(ros_context, action, capfd):
         assert len(logged) == 1, logged    # one blow-up, one line
 
 
-def test_a_live_parameter_change_that_blows_up_is_caught(ros_context):
+def test_a_live_parameter_change_that_blows_up_is_caught(rig):
     """The light torus is fine at 20 sub-steps; ``solver.substeps: 1`` set live blows it up."""
-    config = Config(dict(CHEAP, **NODE_FAST, **{'ship.mass': 1.0, 'on_instability': 'pause'}))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    try:
-        assert _spin(executor, lambda: node.simulation.state.frame >= 100)
-        assert not node.paused
-        assert node.set_parameters([rclpy.parameter.Parameter('solver.substeps', value=1)]
-                                   )[0].successful
-        assert _spin(executor, lambda: node.paused, 120.0)
-        held = node.simulation.state
-        assert guard.check(held, node.simulation._limits) is None    # the last good frame
-        assert np.all(np.isfinite(held.position))
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
+    node = rig.node(CHEAP, NODE_FAST, {'ship.mass': 1.0, 'on_instability': 'pause'})
+    assert rig.spin_until(lambda: node.simulation.state.frame >= 100)
+    assert not node.paused
+    assert node.set_parameters([rclpy.parameter.Parameter('solver.substeps', value=1)]
+                               )[0].successful
+    assert rig.spin_until(lambda: node.paused, 120.0)
+    held = node.simulation.state
+    assert guard.check(held, node.simulation._limits) is None    # the last good frame
+    assert np.all(np.isfinite(held.position))
 
 
-def test_node_refuses_a_poisoned_snapshot_without_publishing_it(ros_context):
-    config = Config(dict(CHEAP, **NODE_FAST, on_instability='hold'))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    listener = rclpy.create_node('guard_listener', context=ros_context)
+def test_node_refuses_a_poisoned_snapshot_without_publishing_it(rig):
+    node = rig.node(CHEAP, NODE_FAST, {'on_instability': 'hold'})
+    listener = rig.client
     poses = []
     listener.create_subscription(PoseStamped, 'pose', lambda msg: poses.append(
         (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, msg.pose.position.x)),
         STATE_QOS)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    executor.add_node(listener)
-    try:
-        assert _spin(executor, lambda: len(poses) >= 20)
-        node.paused = True
-        snapshot = node.simulation.snapshot()
-        poisoned = replace(snapshot, state=snapshot.state.copy())
-        poisoned.state[kernel.S_POS] = math.inf
-        node.simulation.restore(poisoned)
-        node.paused = False
-        assert _spin(executor, lambda: node.instability is not None)
-        assert 'non-finite' in node.instability
-        held = node.simulation.state
-        end = time.monotonic() + 0.5
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.01)
-        assert node.simulation.state.frame == held.frame     # held, not stepped
-        assert max(stamp for stamp, _ in poses) <= held.time + 1e-9
-        assert all(math.isfinite(x) for _, x in poses)
-    finally:
-        for item in (listener, node):
-            executor.remove_node(item)
-            item.destroy_node()
-        executor.shutdown()
+    assert rig.spin_until(lambda: len(poses) >= 20)
+    node.paused = True
+    snapshot = node.simulation.snapshot()
+    poisoned = replace(snapshot, state=snapshot.state.copy())
+    poisoned.state[kernel.S_POS] = math.inf
+    node.simulation.restore(poisoned)
+    node.paused = False
+    assert rig.spin_until(lambda: node.instability is not None)
+    assert 'non-finite' in node.instability
+    held = node.simulation.state
+    rig.spin_for(0.5)
+    assert node.simulation.state.frame == held.frame     # held, not stepped
+    assert max(stamp for stamp, _ in poses) <= held.time + 1e-9
+    assert all(math.isfinite(x) for _, x in poses)
 
 
-def test_node_process_logs_the_cause_once_and_keeps_running(ros_domain):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    args = [sys.executable, '-m', 'ship_sim.ros.node', '--ros-args']
-    for key, value in dict(BLOW_UP, **NODE_FAST, on_instability='hold').items():
-        args += ['-p', f'{key}:={value}']
-    process = subprocess.Popen(args, env=env, cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True)
-    try:
-        lines = []
-        end = time.monotonic() + 90.0
-        while time.monotonic() < end:
-            line = process.stdout.readline()
-            if not line:
-                break
-            lines.append(line)
-            if 'unstable' in line:
-                break
-        time.sleep(3.0)                            # held: it must not log again
-        assert process.poll() is None, ''.join(lines)   # still running
-    finally:
-        process.terminate()
-        try:
-            output, _ = process.communicate(timeout=20)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            output, _ = process.communicate()
-    text = ''.join(lines) + output
+def test_node_process_logs_the_cause_once_and_keeps_running(rig):
+    process = rig.process(dict(BLOW_UP, **NODE_FAST, on_instability='hold'))
+    # generous: start-up compiles the kernel when its cache is stale (minutes when loaded)
+    rig.spin_until(lambda: 'unstable' in process.output() or not process.running(), 600.0)
+    rig.spin_for(3.0)                              # held: it must not log again
+    assert process.running(), process.output()     # still running
+    _, text = process.stop(timeout=20.0)
     assert 'Traceback' not in text, text
     unstable = [line for line in text.splitlines() if 'unstable' in line]
     assert len(unstable) == 1, text

@@ -4,40 +4,23 @@ A node stepping and publishing 6000 frames keeps its resident memory flat and it
 orthonormal.  The solver-only soak is ``test/physics/test_soak.py``; the long version with its
 figures is ``ship-sim bench --suite soak`` (``docs/robustness.md``, "Long runs and load").
 """
-import time
-
 import pytest
 
 pytest.importorskip('rclpy')
 
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-
-from ship_sim.config import Config  # noqa: E402
 from ship_sim.ros.benchmarks.soak import (  # noqa: E402
     orthonormality_error, rss_mb, SOAK)
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 
-def test_node_memory_is_flat_over_thousands_of_published_frames(ros_context):
-    config = Config(dict(SOAK, **{'ocean.grid_size': 16, 'solver.substeps': 5}))
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    try:
-        def run_to(frame: int, timeout: float = 90.0) -> None:
-            end = time.monotonic() + timeout
-            while node.simulation.state.frame < frame and time.monotonic() < end:
-                executor.spin_once(timeout_sec=0.01)
-            assert node.simulation.state.frame >= frame
-        run_to(1000)
-        rss0 = rss_mb()
-        run_to(7000)
-        growth = rss_mb() - rss0
-        assert node.statistics.frames >= 7000      # every frame was published
-        assert growth < 16.0, f'resident memory grew {growth:.1f} MB over 6000 frames'
-        assert orthonormality_error(node.simulation) < 1e-9
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
+def test_node_memory_is_flat_over_thousands_of_published_frames(rig):
+    node = rig.node(SOAK, {'ocean.grid_size': 16, 'solver.substeps': 5})
+
+    def run_to(frame: int, timeout: float = 90.0) -> None:
+        assert rig.spin_until(lambda: node.simulation.state.frame >= frame, timeout)
+    run_to(1000)
+    rss0 = rss_mb()
+    run_to(7000)
+    growth = rss_mb() - rss0
+    assert node.statistics.frames >= 7000      # every frame was published
+    assert growth < 16.0, f'resident memory grew {growth:.1f} MB over 6000 frames'
+    assert orthonormality_error(node.simulation) < 1e-9

@@ -18,49 +18,14 @@ from geometry_msgs.msg import PoseStamped, Twist, TwistStamped  # noqa: E402
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType  # noqa: E402
 from rcl_interfaces.srv import SetParameters, SetParametersAtomically  # noqa: E402
 import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
-from ship_sim.config import Config  # noqa: E402
 from ship_sim.dynamics.simulation import Simulation  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FAST = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 32, 'solver.substeps': 10,
         'status_period': 0.0, 'real_time_factor': 0.0, 'hull_rate': 0.0,
         'wave_height_rate': 0.0}
-
-
-@pytest.fixture
-def rig(ros_context):
-    """(node factory, executor, client node); destroys everything afterwards."""
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('stack_client', context=ros_context)
-    executor.add_node(client)
-    nodes = []
-
-    def factory(values=None, **kwargs):
-        config = Config(dict(FAST, **(values or {})))
-        node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config),
-                           **kwargs)
-        executor.add_node(node)
-        nodes.append(node)
-        return node
-    try:
-        yield factory, executor, client
-    finally:
-        for node in nodes + [client]:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-
-
-def spin_until(executor, predicate, timeout=30.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end and not predicate():
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
 
 
 def seconds(stamp):
@@ -81,9 +46,8 @@ class SlowFirstFrame(Simulation):
 
 
 def test_the_first_frame_is_paid_before_the_timer_and_never_a_lag_event(rig, capfd):
-    factory, executor, _ = rig
     SlowFirstFrame.steps = 0
-    node = factory({'real_time_factor': 1.0}, simulation_factory=SlowFirstFrame)
+    node = rig.node(FAST, {'real_time_factor': 1.0}, simulation_factory=SlowFirstFrame)
     assert SlowFirstFrame.steps == 1                 # stepped once while constructing...
     fresh = Simulation(node.config)
     assert node.simulation.state.frame == 0          # ... and undone, bit for bit
@@ -91,7 +55,7 @@ def test_the_first_frame_is_paid_before_the_timer_and_never_a_lag_event(rig, cap
         assert np.array_equal(getattr(node.simulation.state, name),
                               getattr(fresh.state, name)), name
     assert node.statistics.frames == 0 and node.statistics.frame_cost == 0.0
-    assert spin_until(executor, lambda: node.simulation.state.frame >= 10, 60.0)
+    assert rig.spin_until(lambda: node.simulation.state.frame >= 10, 60.0)
     assert node.statistics.lag_events == 0
     assert node.statistics.frame_cost < 0.5
     lines = capfd.readouterr().err.splitlines()
@@ -102,63 +66,55 @@ def test_the_first_frame_is_paid_before_the_timer_and_never_a_lag_event(rig, cap
 
 
 def test_the_warm_up_changes_no_trajectory(rig):
-    factory, executor, _ = rig
-    node = factory()
-    executor.remove_node(node)                       # step by hand, no timer
+    node = rig.node(FAST)
+    rig.executor.remove_node(node)                       # step by hand, no timer
     offline = Simulation(node.config)
     for _ in range(5):
         node.stepper.step()
         offline.step(1)
     assert np.array_equal(node.simulation.state.position, offline.state.position)
     assert np.array_equal(node.simulation.state.orientation, offline.state.orientation)
-    executor.add_node(node)
+    rig.executor.add_node(node)
 
 
 # ------------------------------------------------------------------------------ diagnostics
-def _diagnostics(factory, executor, client, values, wait):
+def _diagnostics(rig, values, wait):
     received = []
-    subscription = client.create_subscription(DiagnosticArray, '/diagnostics',
-                                              received.append, STATE_QOS)
-    node = factory(values)
-    end = time.monotonic() + wait
-    spin_until(executor, lambda: time.monotonic() > end, wait + 1.0)
-    client.destroy_subscription(subscription)
+    subscription = rig.client.create_subscription(DiagnosticArray, '/diagnostics',
+                                                  received.append, STATE_QOS)
+    node = rig.node(FAST, values)
+    rig.spin_for(wait)
+    rig.client.destroy_subscription(subscription)
     return node, received
 
 
 def test_diagnostics_have_their_own_period(rig, capfd):
-    factory, executor, client = rig
-    node, received = _diagnostics(factory, executor, client,
-                                  {'status_period': 0.0, 'diagnostics_period': 0.2}, 2.0)
+    node, received = _diagnostics(rig, {'status_period': 0.0, 'diagnostics_period': 0.2}, 2.0)
     assert len(received) >= 3, len(received)         # status_period 0 no longer silences them
     assert received[-1].status[0].name == '/ship_sim: simulation'
     assert not any(' rtf = ' in line for line in capfd.readouterr().err.splitlines())
     assert node.set_parameters([rclpy.parameter.Parameter(
         'diagnostics_period', value=0.0)])[0].successful
     count = len(received)
-    end = time.monotonic() + 1.0
-    spin_until(executor, lambda: time.monotonic() > end, 2.0)
+    rig.spin_for(1.0)
     assert len(received) == count                    # 0 = none
 
 
 def test_status_lines_without_diagnostics(rig, capfd):
-    factory, executor, client = rig
-    _, received = _diagnostics(factory, executor, client,
-                               {'status_period': 0.2, 'diagnostics_period': 0.0}, 1.5)
+    _, received = _diagnostics(rig, {'status_period': 0.2, 'diagnostics_period': 0.0}, 1.5)
     assert received == []
     assert sum(' rtf = ' in line for line in capfd.readouterr().err.splitlines()) >= 2
 
 
 # ------------------------------------------------------------------------------ twist_stamped
 def test_twist_stamped_is_the_body_twist_stamped_like_the_pose(rig):
-    factory, executor, client = rig
     poses, twists, stamped = {}, [], []
-    client.create_subscription(PoseStamped, '/pose',
-                               lambda m: poses.setdefault(seconds(m.header.stamp), m), STATE_QOS)
-    client.create_subscription(Twist, '/twist', twists.append, STATE_QOS)
-    client.create_subscription(TwistStamped, '/twist_stamped', stamped.append, STATE_QOS)
-    factory({'child_frame_id': 'hull_link', 'real_time_factor': 1.0})
-    assert spin_until(executor, lambda: len(stamped) >= 5 and len(twists) >= 5, 60.0)
+    rig.client.create_subscription(
+        PoseStamped, '/pose', lambda m: poses.setdefault(seconds(m.header.stamp), m), STATE_QOS)
+    rig.client.create_subscription(Twist, '/twist', twists.append, STATE_QOS)
+    rig.client.create_subscription(TwistStamped, '/twist_stamped', stamped.append, STATE_QOS)
+    rig.node(FAST, {'child_frame_id': 'hull_link', 'real_time_factor': 1.0})
+    assert rig.spin_until(lambda: len(stamped) >= 5 and len(twists) >= 5, 60.0)
     by_stamp = {}
     for message in stamped:
         assert message.header.frame_id == 'hull_link'
@@ -199,17 +155,12 @@ def test_ship_sim_run_records_twist_stamped(tmp_path):
 
 
 # ------------------------------------------------------------------------------ parameters
-def _call(executor, client, kind, name, request):
-    service = client.create_client(kind, name)
-    assert service.wait_for_service(timeout_sec=30.0)
-    future = service.call_async(request)
-    assert spin_until(executor, future.done, 30.0)
-    return future.result()
+def _call(rig, kind, name, request):
+    return rig.call(rig.client.create_client(kind, name), request)
 
 
 def test_undeclared_parameters_are_refused_with_their_names(rig):
-    factory, executor, client = rig
-    node = factory()
+    node = rig.node(FAST)
     unknown = ParameterMsg(name='foo.bar')
     unknown.value.type = ParameterType.PARAMETER_DOUBLE
     unknown.value.double_value = 1.0
@@ -217,13 +168,13 @@ def test_undeclared_parameters_are_refused_with_their_names(rig):
     known.value.type = ParameterType.PARAMETER_DOUBLE
     known.value.double_value = 0.01
 
-    response = _call(executor, client, SetParameters, '/ship_sim/set_parameters',
+    response = _call(rig, SetParameters, '/ship_sim/set_parameters',
                      SetParameters.Request(parameters=[unknown]))
     result = response.results[0]
     assert not result.successful
     assert "undeclared parameter(s): ['foo.bar']" in result.reason, result.reason
 
-    response = _call(executor, client, SetParametersAtomically,
+    response = _call(rig, SetParametersAtomically,
                      '/ship_sim/set_parameters_atomically',
                      SetParametersAtomically.Request(parameters=[known, unknown]))
     assert not response.result.successful

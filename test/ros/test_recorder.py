@@ -6,7 +6,6 @@ per simulated frame (stamps 1/frame_rate apart: none lost, none repeated), and t
 publishers' offered QoS in metadata.yaml.
 """
 import glob
-import os
 import pathlib
 import signal
 import subprocess
@@ -23,38 +22,17 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FRAME_NS = 50_000_000  # 20 fps
 
 
-def _node_command():
-    script = pathlib.Path(sys.executable).parent / 'ship_sim_node'
-    return [str(script)] if script.exists() else [sys.executable, '-m', 'ship_sim.ros.node']
-
-
 @pytest.fixture
-def live_node(ros_domain, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    command = _node_command() + [
-        '--ros-args', '--params-file', str(ROOT / 'config' / 'torus.yaml'),
+def live_node(rig):
+    """A node process reporting its status; the environment of its domain, for the recorder."""
+    process = rig.process(script='ship_sim_node', args=[
+        '--params-file', str(ROOT / 'config' / 'torus.yaml'),
         '--params-file', str(ROOT / 'config' / 'sea_mild.yaml'),
-        '-p', 'ocean.grid_size:=32', '-p', 'solver.substeps:=10', '-p', 'status_period:=0.5']
-    log_path = tmp_path / 'node.log'
-    with open(log_path, 'w') as log:
-        process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log,
-                                   stderr=subprocess.STDOUT)
-        try:
-            deadline = time.monotonic() + 150
-            while 't = ' not in log_path.read_text() and time.monotonic() < deadline:
-                assert process.poll() is None, log_path.read_text()
-                time.sleep(0.2)
-            assert 't = ' in log_path.read_text(), 'the node never reported a status'
-            yield env
-        finally:
-            if process.poll() is None:
-                process.send_signal(signal.SIGINT)
-                try:
-                    process.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    process.kill()
-                    process.wait()
+        '-p', 'ocean.grid_size:=32', '-p', 'solver.substeps:=10', '-p', 'status_period:=0.5'])
+    assert rig.spin_until(lambda: 't = ' in process.output() or not process.running(), 600.0)
+    assert process.running(), process.output()
+    assert 't = ' in process.output(), 'the node never reported a status'
+    return rig.env
 
 
 def test_record_a_live_node_and_read_it_back_twice(live_node, tmp_path):

@@ -4,21 +4,14 @@
 their parameters and are stamped with the simulation time of the frame they describe: every
 stamp is also a ``pose`` stamp.  A disabled sensor offers no topic.
 """
-import time
-
 import pytest
 
 pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped, TwistWithCovarianceStamped  # noqa: E402, I100
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from sensor_msgs.msg import Imu, NavSatFix  # noqa: E402
 
-from ship_sim.config import Config  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 from ship_sim.ros.topics import SENSOR_TOPICS  # noqa: E402
 
 FAST = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 64, 'solver.substeps': 20,
@@ -30,51 +23,19 @@ SENSORS = {'real_time_factor': 1.0, 'imu.enabled': True, 'gps.enabled': True, 'g
            'ocean.significant_wave_height': 0.0, 'ship.start_at_equilibrium': True}
 
 
-def spin_until(executor, predicate, timeout=30.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
-@pytest.fixture
-def rig(ros_context):
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('test_client', context=ros_context)
-    executor.add_node(client)
-    nodes = []
-
-    def factory(values):
-        config = Config(dict(FAST, **values))
-        node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-        executor.add_node(node)
-        nodes.append(node)
-        return node
-    try:
-        yield factory, executor, client
-    finally:
-        for node in nodes + [client]:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-
-
 def _stamp(msg):
     return (msg.header.stamp.sec, msg.header.stamp.nanosec)
 
 
 def test_the_sensors_publish_stamped_with_a_pose_stamp(rig):
-    factory, executor, client = rig
     got = {'pose': [], 'imu': [], 'gps/fix': [], 'gps/vel': []}
     for name, kind in (('pose', PoseStamped), ('imu', Imu), ('gps/fix', NavSatFix),
                        ('gps/vel', TwistWithCovarianceStamped)):
-        client.create_subscription(kind, name, got[name].append, STATE_QOS)
-    node = factory(SENSORS)
-    assert spin_until(executor, lambda: len(got['imu']) >= 10 and len(got['gps/fix']) >= 3
-                      and len(got['gps/vel']) >= 3, 60.0)
-    spin_until(executor, lambda: False, 0.3)        # the poses of those frames arrive too
+        rig.client.create_subscription(kind, name, got[name].append, STATE_QOS)
+    node = rig.node(FAST, SENSORS)
+    assert rig.spin_until(lambda: len(got['imu']) >= 10 and len(got['gps/fix']) >= 3
+                          and len(got['gps/vel']) >= 3, 60.0)
+    rig.spin_for(0.3)        # the poses of those frames arrive too
     poses = {_stamp(m) for m in got['pose']}
     for name in ('imu', 'gps/fix', 'gps/vel'):
         stamps = [_stamp(m) for m in got[name]]
@@ -91,9 +52,8 @@ def test_the_sensors_publish_stamped_with_a_pose_stamp(rig):
 
 
 def test_disabled_sensors_offer_no_topic(rig):
-    factory, executor, client = rig
-    node = factory({'imu.enabled': True})
-    spin_until(executor, lambda: False, 0.5)
+    node = rig.node(FAST, {'imu.enabled': True})
+    rig.spin_for(0.5)
     names = {name for name, _ in node.get_publisher_names_and_types_by_node(
         node.get_name(), node.get_namespace())}
     assert '/imu' in names

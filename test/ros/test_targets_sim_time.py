@@ -11,7 +11,6 @@ The PID force mode (``control.mode: force``): the target the kernel steers to is
 the simulation's kernel inputs, the independent record of what the PID acts on.
 """
 import math
-import time
 
 import pytest
 
@@ -19,15 +18,11 @@ pytest.importorskip('rclpy')
 
 from geometry_msgs.msg import PoseStamped, Twist  # noqa: E402, I100
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
-from ship_sim.config import Config, PARAMETERS_BY_NAME  # noqa: E402
+from ship_sim.config import PARAMETERS_BY_NAME  # noqa: E402
 from ship_sim.dynamics.layout import PARAMS  # noqa: E402
 from ship_sim.ros.interfaces import TARGET_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 
 FRAME = 0.05      # s, solver.frame_rate 20
 TIMEOUT = 0.2     # s of sim time: 4 frames
@@ -40,55 +35,20 @@ if 'control.mode' in PARAMETERS_BY_NAME:      # the PID force at the centre of m
     NODE['control.mode'] = 'force'
 
 
-def spin_until(executor, predicate, timeout=60.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        executor.spin_once(timeout_sec=0.02)
-    return bool(predicate())
-
-
-@pytest.fixture
-def paused_rig(ros_context):
-    """(node, executor, client, services): a node paused over DDS before any target."""
-    executor = SingleThreadedExecutor(context=ros_context)
-    client = rclpy.create_node('targets_client', context=ros_context)
-    nodes = [client]
-
-    def make(values=None):
-        config = Config(dict(NODE, **(values or {})))
-        node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-        nodes.append(node)
-        executor.add_node(node)
-        return node
-    executor.add_node(client)
-    try:
-        yield make, executor, client
-    finally:
-        for node in nodes:
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-
-
 class Driver:
-    """Pause, step and publish over DDS, for one node."""
+    """Pause, step and publish over DDS (the rig's client), for one node."""
 
-    def __init__(self, node, executor, client):
-        self.node, self.executor = node, executor
-        self.pause_client = client.create_client(SetBool, '/ship_sim/set_paused')
-        self.step_client = client.create_client(Trigger, '/ship_sim/step')
-        self.pose = client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
-        self.twist = client.create_publisher(Twist, 'target_velocity', TARGET_QOS)
-        assert spin_until(executor, lambda: (self.pose.get_subscription_count() > 0
-                                             and self.twist.get_subscription_count() > 0))
+    def __init__(self, node, rig):
+        self.node, self.rig = node, rig
+        self.pause_client = rig.client.create_client(SetBool, '/ship_sim/set_paused')
+        self.step_client = rig.client.create_client(Trigger, '/ship_sim/step')
+        self.pose = rig.client.create_publisher(PoseStamped, 'target_pose', TARGET_QOS)
+        self.twist = rig.client.create_publisher(Twist, 'target_velocity', TARGET_QOS)
+        assert rig.spin_until(lambda: (self.pose.get_subscription_count() > 0
+                                       and self.twist.get_subscription_count() > 0))
 
     def call(self, client, request):
-        assert client.wait_for_service(timeout_sec=60.0)
-        future = client.call_async(request)
-        assert spin_until(self.executor, future.done)
-        return future.result()
+        return self.rig.call(client, request, timeout=60.0)
 
     def pause(self):
         assert self.call(self.pause_client, SetBool.Request(data=True)).success
@@ -112,12 +72,12 @@ class Driver:
         """Publish until the node has stored it (best effort: a message may be lost)."""
         targets = self.node.targets
         targets.pending = None
-        assert spin_until(self.executor, lambda: (publisher.publish(msg),
-                                                  targets.pending is not None)[1])
+        assert self.rig.spin_until(lambda: (publisher.publish(msg),
+                                            targets.pending is not None)[1])
         self.wait_wall(0.5)   # copies still in flight arrive now, at the same sim time
 
     def wait_wall(self, seconds):
-        spin_until(self.executor, lambda: False, seconds)
+        self.rig.spin_for(seconds)
 
     def kernel_target(self):
         params = self.node.simulation.kernel_inputs()['params']
@@ -125,10 +85,9 @@ class Driver:
                 params[PARAMS.span('target_vel')].copy())
 
 
-def test_a_paused_node_never_times_out_a_stepped_one_does_after_the_sim_time(paused_rig):
-    make, executor, client = paused_rig
-    node = make()
-    drive = Driver(node, executor, client)
+def test_a_paused_node_never_times_out_a_stepped_one_does_after_the_sim_time(rig):
+    node = rig.node(NODE)
+    drive = Driver(node, rig)
     drive.pause()
     start = node.simulation.state.time
     drive.send_pose(30.0, -20.0)
@@ -157,10 +116,9 @@ def test_a_paused_node_never_times_out_a_stepped_one_does_after_the_sim_time(pau
     assert velocity == pytest.approx([0.0, 0.0, 0.0])
 
 
-def test_on_timeout_stop_switches_the_pid_off_until_the_next_target(paused_rig):
-    make, executor, client = paused_rig
-    node = make({'pid.on_timeout': 'stop'})
-    drive = Driver(node, executor, client)
+def test_on_timeout_stop_switches_the_pid_off_until_the_next_target(rig):
+    node = rig.node(NODE, {'pid.on_timeout': 'stop'})
+    drive = Driver(node, rig)
     drive.pause()
     drive.send_pose(10.0, 0.0)
     for _ in range(int(math.ceil(TIMEOUT / FRAME)) + 2):   # the timeout and one frame more
@@ -177,10 +135,9 @@ def test_on_timeout_stop_switches_the_pid_off_until_the_next_target(paused_rig):
     assert np.all(np.isfinite(force))
 
 
-def test_a_new_target_replaces_the_old_one(paused_rig):
-    make, executor, client = paused_rig
-    node = make({'pid.target_timeout': 0.0})
-    drive = Driver(node, executor, client)
+def test_a_new_target_replaces_the_old_one(rig):
+    node = rig.node(NODE, {'pid.target_timeout': 0.0})
+    drive = Driver(node, rig)
     drive.pause()
     drive.send_velocity(2.0, 0.0)
     drive.step()

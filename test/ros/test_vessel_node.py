@@ -19,12 +19,7 @@ Limits come from the library's actuator list for the same configuration (an inde
 record of what the node was built with).
 """
 import math
-import os
 import pathlib
-import signal
-import subprocess
-import sys
-import time
 
 import pytest
 
@@ -34,16 +29,12 @@ from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402, I100
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from ship_sim.config import Config  # noqa: E402
 from ship_sim.hull.loading import load_hull  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS, TARGET_QOS  # noqa: E402
-from ship_sim.ros.node import ShipSimNode  # noqa: E402
-from ship_sim.ros.parameters import parameter_overrides  # noqa: E402
 from ship_sim.vessel.model import vessel_for  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -55,13 +46,6 @@ OVERRIDES = {'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
              'command_timeout': 30.0, 'pid.target_timeout': 30.0}
 
 
-def node_command():
-    script = pathlib.Path(sys.executable).parent / 'ship_sim_node'
-    if script.exists():
-        return [str(script)]
-    return [sys.executable, '-m', 'ship_sim.ros.node']  # pragma: no cover - no console script
-
-
 def ros_value(value):
     if isinstance(value, bool):
         return 'true' if value else 'false'
@@ -69,25 +53,9 @@ def ros_value(value):
 
 
 @pytest.fixture
-def cargo_node(ros_domain, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    command = node_command() + ['--ros-args', '--params-file', str(ROOT / 'config' / 'cargo.yaml')]
-    for name, value in OVERRIDES.items():
-        command += ['-p', f'{name}:={ros_value(value)}']
-    log = open(tmp_path / 'node.log', 'w+')
-    process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
-    try:
-        yield process, log
-    finally:
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-            try:
-                process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-        log.close()
+def cargo_node(rig):
+    return rig.process(OVERRIDES, script='ship_sim_node',
+                       args=['--params-file', str(ROOT / 'config' / 'cargo.yaml')])
 
 
 @pytest.fixture(scope='module')
@@ -99,13 +67,10 @@ def actuators():
 
 
 class Client:
-    """The test's rclpy node: publishers, the latest odometry, every actuator state."""
+    """The rig's client: publishers, the latest odometry, every actuator state."""
 
-    def __init__(self, context, process, log):
-        self.process, self.log = process, log
-        self.node = rclpy.create_node('vessel_client', context=context)
-        self.executor = SingleThreadedExecutor(context=context)
-        self.executor.add_node(self.node)
+    def __init__(self, rig, process):
+        self.rig, self.process, self.node = rig, process, rig.client
         self.odom = None
         self.states = []
         self.diagnostics = {}
@@ -128,19 +93,14 @@ class Client:
                 self.diagnostics = {kv.key: kv.value for kv in status.values}
 
     def spin_until(self, predicate, timeout=300.0, every=None):
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            assert self.process.poll() is None, self.node_log()
+        def check():
+            assert self.process.running(), self.node_log()
             if every is not None:
                 every()
-            if predicate():
-                return True
-            self.executor.spin_once(timeout_sec=0.05)
-        return bool(predicate())
+        return self.rig.spin_until(predicate, timeout, every=check)
 
     def node_log(self):
-        self.log.seek(0)
-        return self.log.read()
+        return self.process.output()
 
     def wait_for_node(self):
         assert self.spin_until(lambda: (self.odom is not None and self.states
@@ -169,11 +129,6 @@ class Client:
         state = self.states[-1]
         return state.effort[list(state.name).index(name)]
 
-    def close(self):
-        self.executor.remove_node(self.node)
-        self.node.destroy_node()
-        self.executor.shutdown()
-
 
 def assert_within_limits(states, actuators):
     assert states
@@ -188,108 +143,96 @@ def assert_within_limits(states, actuators):
                 assert low - 1e-9 <= angle <= high + 1e-9, (name, angle)
 
 
-def test_cmd_vel_then_thruster_commands_drive_the_cargo_ship(cargo_node, ros_context,
-                                                             actuators):
-    client = Client(ros_context, *cargo_node)
-    try:
-        client.wait_for_node()
-        msg = TwistStamped()
-        msg.header.frame_id = 'base_link'
-        msg.twist.linear.x = 2.0
-        # 2 m/s of surge: the velocity loop brings the ship there and keeps it
-        assert client.spin_until(lambda: client.surge() > 1.9, every=lambda: (
-            client.cmd_vel.publish(msg))), client.node_log()
-        assert client.spin_until(lambda: abs(client.surge() - 2.0) < 0.1 and client.time() > 0,
-                                 every=lambda: client.cmd_vel.publish(msg))
-        # quiet: after command_timeout (sim time) the ship holds station -- it stops
-        quiet_since = client.time()
-        assert client.spin_until(lambda: client.speed() < 0.2 and client.time() > quiet_since
-                                 + OVERRIDES['command_timeout']), client.node_log()
-        assert 'holding station' in client.node_log()
+def test_cmd_vel_then_thruster_commands_drive_the_cargo_ship(rig, cargo_node, actuators):
+    client = Client(rig, cargo_node)
+    client.wait_for_node()
+    msg = TwistStamped()
+    msg.header.frame_id = 'base_link'
+    msg.twist.linear.x = 2.0
+    # 2 m/s of surge: the velocity loop brings the ship there and keeps it
+    assert client.spin_until(lambda: client.surge() > 1.9, every=lambda: (
+        client.cmd_vel.publish(msg))), client.node_log()
+    assert client.spin_until(lambda: abs(client.surge() - 2.0) < 0.1 and client.time() > 0,
+                             every=lambda: client.cmd_vel.publish(msg))
+    # quiet: after command_timeout (sim time) the ship holds station -- it stops
+    quiet_since = client.time()
+    assert client.spin_until(lambda: client.speed() < 0.2 and client.time() > quiet_since
+                             + OVERRIDES['command_timeout']), client.node_log()
+    assert 'holding station' in client.node_log()
 
-        # the propeller commanded directly: its published thrust follows the command
-        limit = actuators['propeller'].max_forward
-        command = Float64(data=0.5 * limit)
-        assert client.spin_until(lambda: abs(client.thrust('propeller') - 0.5 * limit)
-                                 < 0.02 * limit, every=lambda: client.propeller.publish(command))
-        # garbage is refused and counted, and the command in force stays (each bad value sent
-        # until it was counted: best effort keeps the last 10, a busy node may skip some)
-        for count, bad in enumerate((math.nan, math.inf, -math.inf, 10.0 * limit), 1):
-            def send(bad=bad):
-                client.propeller.publish(Float64(data=bad))
-                client.propeller.publish(command)
-            assert client.spin_until(lambda count=count: int(
-                client.diagnostics.get('rejected_commands', 0)) >= count, every=send)
-        assert abs(client.thrust('propeller') - 0.5 * limit) < 0.02 * limit
-        assert_within_limits(client.states, actuators)
-    finally:
-        client.close()
+    # the propeller commanded directly: its published thrust follows the command
+    limit = actuators['propeller'].max_forward
+    command = Float64(data=0.5 * limit)
+    assert client.spin_until(lambda: abs(client.thrust('propeller') - 0.5 * limit)
+                             < 0.02 * limit, every=lambda: client.propeller.publish(command))
+    # garbage is refused and counted, and the command in force stays (each bad value sent
+    # until it was counted: best effort keeps the last 10, a busy node may skip some)
+    for count, bad in enumerate((math.nan, math.inf, -math.inf, 10.0 * limit), 1):
+        def send(bad=bad):
+            client.propeller.publish(Float64(data=bad))
+            client.propeller.publish(command)
+        assert client.spin_until(lambda count=count: int(
+            client.diagnostics.get('rejected_commands', 0)) >= count, every=send)
+    assert abs(client.thrust('propeller') - 0.5 * limit) < 0.02 * limit
+    assert_within_limits(client.states, actuators)
 
 
-def test_a_target_200_m_ahead_is_reached_within_limits_and_held(cargo_node, ros_context,
-                                                                actuators):
-    client = Client(ros_context, *cargo_node)
-    try:
-        client.wait_for_node()
-        start = client.position()
-        goal = start + [200.0, 0.0]
-        msg = PoseStamped()
-        msg.pose.position.x, msg.pose.position.y = float(goal[0]), float(goal[1])
-        msg.pose.orientation.w = 1.0                      # heading along +x, as it starts
+def test_a_target_200_m_ahead_is_reached_within_limits_and_held(rig, cargo_node, actuators):
+    client = Client(rig, cargo_node)
+    client.wait_for_node()
+    start = client.position()
+    goal = start + [200.0, 0.0]
+    msg = PoseStamped()
+    msg.pose.position.x, msg.pose.position.y = float(goal[0]), float(goal[1])
+    msg.pose.orientation.w = 1.0                      # heading along +x, as it starts
 
-        def arrived():
-            return np.linalg.norm(client.position() - goal) < 5.0 and client.speed() < 0.2
-        assert client.spin_until(arrived, 900.0, every=lambda: client.target.publish(msg)), (
-            client.position(), client.node_log())
-        assert_within_limits(client.states, actuators)
-        # the publisher goes quiet: after pid.target_timeout the ship holds where it is
-        quiet, here = client.time(), client.position()
-        assert client.spin_until(
-            lambda: client.time() > quiet + OVERRIDES['pid.target_timeout'] + 60.0, 900.0)
-        assert 'holding station' in client.node_log()
-        assert np.linalg.norm(client.position() - here) < 5.0
-        assert np.linalg.norm(client.position() - goal) < 10.0
-        assert_within_limits(client.states, actuators)
-    finally:
-        client.close()
+    def arrived():
+        return np.linalg.norm(client.position() - goal) < 5.0 and client.speed() < 0.2
+    assert client.spin_until(arrived, 900.0, every=lambda: client.target.publish(msg)), (
+        client.position(), client.node_log())
+    assert_within_limits(client.states, actuators)
+    # the publisher goes quiet: after pid.target_timeout the ship holds where it is
+    quiet, here = client.time(), client.position()
+    assert client.spin_until(
+        lambda: client.time() > quiet + OVERRIDES['pid.target_timeout'] + 60.0, 900.0)
+    assert 'holding station' in client.node_log()
+    assert np.linalg.norm(client.position() - here) < 5.0
+    assert np.linalg.norm(client.position() - goal) < 10.0
+    assert_within_limits(client.states, actuators)
 
 
-def test_bad_commands_are_refused_and_counted(ros_context):
-    config = Config({'ship.mesh': 'builtin:torus', 'ocean.grid_size': 16, 'solver.substeps': 5,
+def test_bad_commands_are_refused_and_counted(rig):
+    node = rig.node({'ship.mesh': 'builtin:torus', 'ocean.grid_size': 16, 'solver.substeps': 5,
                      'status_period': 0.0, 'real_time_factor': 0.0, 'hull_rate': 0.0,
                      'wave_height_rate': 0.0, 'control.mode': 'actuators'})
-    node = ShipSimNode(context=ros_context, parameter_overrides=parameter_overrides(config))
-    try:
-        topics, vessel = node.vessel_topics, node.simulation.vessel
-        board = topics.board
-        good = Twist()
-        good.linear.x, good.angular.z = 0.5, 0.1
-        topics._cmd_vel(good, 'base_link')
-        assert vessel.body_velocity_target == pytest.approx((0.5, 0.0, 0.1))
-        bad = []
-        for field, value in (('linear.x', math.nan), ('linear.y', math.inf),
-                             ('angular.z', -math.inf), ('linear.x', 1e300),
-                             ('linear.y', 60.0), ('angular.z', 6.0), ('angular.x', math.nan)):
-            twist = Twist()
-            part, axis = field.split('.')
-            setattr(getattr(twist, part), axis, value)
-            bad.append((twist, 'base_link'))
-        bad.append((good, 'odom'))                     # a world frame: not a body command
-        for twist, frame in bad:
-            topics._cmd_vel(twist, frame)
-        assert board.rejected == len(bad)
-        assert vessel.body_velocity_target == pytest.approx((0.5, 0.0, 0.1))
-        name = next(a.name for a in vessel.actuators if a.kind == 'azimuth')
-        limit = next(a.max_forward for a in vessel.actuators if a.name == name)
-        for value in (math.nan, math.inf, -math.inf, 2.0 * limit, 1e300):
-            topics._on_actuator(name, 'thrust', Float64(data=value))
-        for value in (math.nan, math.inf):
-            topics._on_actuator(name, 'angle', Float64(data=value))
-        assert board.rejected == len(bad) + 7
-        topics._on_actuator(name, 'thrust', Float64(data=0.5 * limit))
-        assert board.rejected == len(bad) + 7 and (name, 'thrust') in board.received
-        for _ in range(3):
-            node.simulation.step(1)                    # the ship is never lost
-        assert np.all(np.isfinite(node.simulation.state.position))
-    finally:
-        node.destroy_node()
+    topics, vessel = node.vessel_topics, node.simulation.vessel
+    board = topics.board
+    good = Twist()
+    good.linear.x, good.angular.z = 0.5, 0.1
+    topics._cmd_vel(good, 'base_link')
+    assert vessel.body_velocity_target == pytest.approx((0.5, 0.0, 0.1))
+    bad = []
+    for field, value in (('linear.x', math.nan), ('linear.y', math.inf),
+                         ('angular.z', -math.inf), ('linear.x', 1e300),
+                         ('linear.y', 60.0), ('angular.z', 6.0), ('angular.x', math.nan)):
+        twist = Twist()
+        part, axis = field.split('.')
+        setattr(getattr(twist, part), axis, value)
+        bad.append((twist, 'base_link'))
+    bad.append((good, 'odom'))                     # a world frame: not a body command
+    for twist, frame in bad:
+        topics._cmd_vel(twist, frame)
+    assert board.rejected == len(bad)
+    assert vessel.body_velocity_target == pytest.approx((0.5, 0.0, 0.1))
+    name = next(a.name for a in vessel.actuators if a.kind == 'azimuth')
+    limit = next(a.max_forward for a in vessel.actuators if a.name == name)
+    for value in (math.nan, math.inf, -math.inf, 2.0 * limit, 1e300):
+        topics._on_actuator(name, 'thrust', Float64(data=value))
+    for value in (math.nan, math.inf):
+        topics._on_actuator(name, 'angle', Float64(data=value))
+    assert board.rejected == len(bad) + 7
+    topics._on_actuator(name, 'thrust', Float64(data=0.5 * limit))
+    assert board.rejected == len(bad) + 7 and (name, 'thrust') in board.received
+    for _ in range(3):
+        node.simulation.step(1)                    # the ship is never lost
+    assert np.all(np.isfinite(node.simulation.state.position))

@@ -111,22 +111,28 @@ def _draw_damping(out_root: str, path: str, hull: str, done: set[str]) -> bool:
     return True
 
 
-def _draw_equilibrium(out_root: str, path: str) -> bool:
-    """§3.5: COM height of the three starts."""
+def _draw_runs(out_root: str, path: str, runs, value, ylabel: str, title: str) -> bool:
+    """One curve ``value(trajectory)`` over time per run of ``runs``, labelled by run."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
-    for name in EQUILIBRIUM_RUNS:
+    for name in runs:
         traj = _load(out_root, name)
-        ax.plot(traj.time, traj.position[:, 2], lw=1.2, label=name)
+        ax.plot(traj.time, value(traj), lw=1.2, label=name)
     ax.set_xlabel('time (s)')
-    ax.set_ylabel('COM height z (m)')
-    ax.set_title('§3.5: cargo ship on flat water, undamped, three starts')
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return True
+
+
+def _draw_equilibrium(out_root: str, path: str) -> bool:
+    """§3.5: COM height of the three starts."""
+    return _draw_runs(out_root, path, EQUILIBRIUM_RUNS, lambda traj: traj.position[:, 2],
+                      'COM height z (m)', '§3.5: cargo ship on flat water, undamped, three starts')
 
 
 def _draw_geometry(out_root: str, path: str) -> bool:
@@ -153,21 +159,9 @@ def _draw_geometry(out_root: str, path: str) -> bool:
 
 def _draw_painting(out_root: str, path: str) -> bool:
     """§3.6: pitch of the default and the nose-heavy painting."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for name in PAINTING_RUNS:
-        traj = _load(out_root, name)
-        ax.plot(traj.time, np.degrees(euler_angles(traj.orientation)[:, 1]), lw=1.2,
-                label=name)
-    ax.set_xlabel('time (s)')
-    ax.set_ylabel('pitch (deg, > 0 bow down)')
-    ax.set_title('§3.6: painting, cargo ship on mild waves')
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return True
+    return _draw_runs(out_root, path, PAINTING_RUNS,
+                      lambda traj: np.degrees(euler_angles(traj.orientation)[:, 1]),
+                      'pitch (deg, > 0 bow down)', '§3.6: painting, cargo ship on mild waves')
 
 
 def _draw_largest_tilt(out_root: str, path: str, name: str) -> bool:

@@ -8,11 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import os
-import sys
 from typing import Sequence
 
-import ship_sim
 from ship_sim.config import Config
+from ship_sim.config.files import config_dir
 from ship_sim.errors import ShipSimError
 
 FRAMES = 500        # thesis §3.1: 500 frames at 20 fps
@@ -108,22 +107,6 @@ def select(only: Sequence[str] = ()) -> list[Experiment]:
     if not chosen:
         raise ShipSimError(f"--only {' '.join(only)} matches no experiment.")
     return chosen
-
-
-def config_dir() -> str:
-    """The package's ``config/`` directory: the source tree's, else an installed share one.
-
-    Installed, the files are in ``PREFIX/share/ship_sim/config`` (``setup.py`` data_files),
-    PREFIX one of ``AMENT_PREFIX_PATH`` (colcon) or the interpreter's prefix (pip).
-    """
-    source_tree = os.path.dirname(os.path.dirname(os.path.abspath(ship_sim.__file__)))
-    prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
-    candidates = [os.path.join(source_tree, 'config')] + [
-        os.path.join(prefix, 'share', 'ship_sim', 'config') for prefix in prefixes + [sys.prefix]]
-    for path in candidates:
-        if os.path.isfile(os.path.join(path, 'torus.yaml')):
-            return path
-    raise ShipSimError('the ship_sim config/ directory (torus.yaml, ...) was not found.')
 
 
 def experiment_config(exp: Experiment, substeps: int, extra: Sequence[str] = (),
