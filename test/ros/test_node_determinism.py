@@ -1,17 +1,14 @@
 """Determinism of the node: stepped by service, it publishes what ``ship-sim run`` writes.
 
 A ``ship_sim_node`` process, paused, reset and advanced frame by frame with ``~/step``,
-publishes at frame N exactly the float64 pose ``ship-sim run`` wrote for frame N (with the
-settings of ``test/e2e/test_determinism.py``, where two runs are compared with each other).
+publishes at frame N exactly the float64 pose ``ship-sim run`` wrote for frame N (the
+rough-sea run of ``test/rough_sea.py``; ``test/e2e/test_determinism.py`` compares two runs).
 Real-time pacing decides how many frames run per wall second, never their content; that is
 why the node comparison steps by service (``docs/robustness.md``, "Determinism").
 """
-import pathlib
-import subprocess
-import sys
-
 import numpy as np
 import pytest
+from rough_sea import FRAMES, run_trajectory as _run, SETTINGS
 
 pytest.importorskip('rclpy')
 
@@ -22,26 +19,6 @@ from ship_sim.config import Config  # noqa: E402
 from ship_sim.hull.loading import load_hull  # noqa: E402
 from ship_sim.ros.frames import base_link_pose  # noqa: E402
 from ship_sim.ros.interfaces import STATE_QOS  # noqa: E402
-
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-# The settings of test/e2e/test_determinism.py: a rough sea (waves really move the hull),
-# clipped forces and composition6, so every code path whose floating-point order could differ
-# between processes is exercised.
-SETTINGS = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 64,
-            'ocean.significant_wave_height': 2.0, 'ocean.seed': 7, 'solver.substeps': 20,
-            'solver.method': 'composition6', 'hydrostatics.method': 'clipped',
-            'ship.initial_angular_velocity': [0.1, -0.2, 0.05]}
-FRAMES = 60
-
-
-def _run(out: pathlib.Path) -> bytes:
-    command = [sys.executable, '-m', 'ship_sim.cli', 'run', '--frames', str(FRAMES),
-               '--quiet', '--out', str(out)]
-    for key, value in SETTINGS.items():
-        command += ['--set', f'{key}={value}']
-    result = subprocess.run(command, capture_output=True, text=True, timeout=180, cwd=ROOT)
-    assert result.returncode == 0, result.stderr
-    return (out / 'trajectory.csv').read_bytes()
 
 
 def test_node_stepped_by_service_matches_ship_sim_run_bit_for_bit(tmp_path, rig):
