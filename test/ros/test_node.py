@@ -30,6 +30,8 @@ from ship_sim.geometry import rotation  # noqa: E402
 from ship_sim.ros import telemetry  # noqa: E402
 from ship_sim.ros.interfaces import LATCHED_QOS, STATE_QOS, TARGET_QOS  # noqa: E402
 from ship_sim.ros.node import ShipSimNode  # noqa: E402
+from ship_sim.ros.pacing import MAX_LAG_FRAMES  # noqa: E402
+from ship_sim.ros.parameters import WARN_PERIOD  # noqa: E402
 from ship_sim.ros.topics import PUBLISHED, SUBSCRIBED  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -352,8 +354,11 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     while time.monotonic() < end:
         rig.executor.spin_once(timeout_sec=0.02)
         frames.append(node.simulation.state.frame)
-        # never ahead of wall time x rtf (one frame of slack for the tick in progress)
-        assert node.simulation.state.time - sim0 <= 2.0 * (time.monotonic() - wall0) + 0.05
+        # never ahead of wall time x rtf: at wall0 the node may be up to MAX_LAG_FRAMES
+        # behind its schedule (more restarts it), which it may catch up, plus the tick's frame
+        assert (node.simulation.state.time - sim0
+                <= 2.0 * (time.monotonic() - wall0)
+                + (MAX_LAG_FRAMES + 1) / node.config['solver.frame_rate'])
     achieved = (node.simulation.state.time - sim0) / (time.monotonic() - wall0)
     assert 1.5 < achieved <= 2.05
     assert rig.spin_until(lambda: any(
@@ -369,9 +374,15 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
         frames.append(node.simulation.state.frame)
     assert node.statistics.lag_events >= 1
     assert len(statuses) and any(st.level == DiagnosticStatus.WARN for st in statuses)
-    # a throttled warning says so, with the factor achieved over the failed schedule
-    warnings = [line for line in capfd.readouterr().err.splitlines()
-                if 'cannot keep pace with real_time_factor 1000' in line]
+    # a throttled warning says so, with the factor achieved over the failed schedule; a lag
+    # warning of the rtf-2 phase on a loaded machine mutes it for up to WARN_PERIOD, so wait
+    err = []
+
+    def warned() -> bool:
+        err.extend(capfd.readouterr().err.splitlines())
+        return any('cannot keep pace with real_time_factor 1000' in line for line in err)
+    assert rig.spin_until(warned, 4.0 * WARN_PERIOD), err[-20:]
+    warnings = [line for line in err if 'cannot keep pace with real_time_factor 1000' in line]
     assert 1 <= len(warnings) < node.statistics.lag_events, warnings
     achieved = float(warnings[0].split('achieved real-time factor ')[1].split(')')[0])
     assert 0.0 < achieved < 1000.0

@@ -29,6 +29,7 @@ from ship_sim.config import PARAMETERS  # noqa: E402
 from ship_sim.errors import ParameterError  # noqa: E402
 from ship_sim.ros import telemetry  # noqa: E402
 from ship_sim.ros.interfaces import TARGET_QOS  # noqa: E402
+from ship_sim.ros.parameters import WARN_PERIOD  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -195,8 +196,11 @@ def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(rig, capf
         executor.spin_once(timeout_sec=0.01)
     frame0 = node.simulation.state.frame
     sent = 0
-    end = time.monotonic() + 2.0
-    while time.monotonic() < end:                # ~2 s of bad targets, 10 per spin
+    began = time.monotonic()
+    end = began + 60.0
+    # bad targets, 10 per spin, until the node has taken more than 100 (a loaded machine
+    # drops some of a best-effort flood before the node sees them)
+    while time.monotonic() < end and node.statistics.rejected_targets <= 100:
         for _ in range(10):
             msg = PoseStamped()
             msg.pose.position.x = math.nan
@@ -212,7 +216,8 @@ def test_a_flood_of_bad_messages_is_counted_and_warned_about_throttled(rig, capf
     assert np.all(np.isfinite(node.simulation.state.position))
     err = capfd.readouterr().err
     warnings = [line for line in err.splitlines() if 'rejected targets so far' in line]
-    assert 1 <= len(warnings) <= 2, err[-2000:]         # throttled: one per 5 s
+    elapsed = time.monotonic() - began
+    assert 1 <= len(warnings) <= 2 + int(elapsed / WARN_PERIOD), err[-2000:]  # one per 5 s
 
 
 def test_the_node_process_refuses_a_bad_configuration_in_one_sentence(ros_env, tmp_path):

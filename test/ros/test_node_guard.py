@@ -76,10 +76,18 @@ def test_node_never_publishes_a_blown_up_state(rig, action, capfd):
     assert np.all(np.isfinite(values))
     bounds = guard.limits(guard.hull_size(node.simulation.hull.vertices), G)
     assert np.all(values[:, 3] < bounds.height)
+    err = []
+
+    def logged_lines() -> list:
+        err.extend(capfd.readouterr().err.splitlines())
+        return [line for line in err if f"on_instability = '{action}'" in line]
+    if action == 'reset':
+        # a loaded machine may space the first blow-ups more than WARN_PERIOD apart (each is
+        # then rightly logged): wait until one comes within the throttle's period
+        rig.spin_until(lambda: node.statistics.instabilities > len(logged_lines()), 180.0)
     elapsed = time.monotonic() - began
     instabilities = node.statistics.instabilities
-    logged = [line for line in capfd.readouterr().err.splitlines()
-              if f"on_instability = '{action}'" in line]
+    logged = logged_lines()
     if action == 'reset':
         # 'reset' meets the blow-up again and again: the cause is logged once per WARN_PERIOD
         # (a loaded machine may need more than one period for the test), never once per event.
