@@ -335,9 +335,9 @@ def builtin_hull(name: str, box_size: tuple[float, float, float] = (10.0, 4.0, 2
 #: factor 0.2, wetted area 3,9xx m^2 from the mesh) at 15 knots, 218 kN, plus the rudder's drag
 #: in the slipstream, so full power gives about 15 knots (docs/vessel.md).
 CARGO_PROPELLER_THRUST = 2.25e5
-#: Its open-water line K_T = K_T0 (1 - J / J_0), roughly a four-bladed Wageningen B-series
-#: screw of P/D ~ 1 (ship_sim/vessel/actuators.py), and Taylor's wake fraction of a single
-#: screw, w = 0.5 C_B - 0.05 ~ 0.3 at C_B 0.72.
+#: Its open-water line K_T = K_T0 (1 - J / J_0), a straight line chosen for a four-bladed
+#: screw of P/D ~ 1, not fitted to B-series tables (ship_sim/vessel/actuators.py), and
+#: Taylor's wake fraction of a single screw, w = 0.5 C_B - 0.05 ~ 0.3 at C_B 0.72.
 CARGO_OPEN_WATER = (0.45, 1.1)
 CARGO_WAKE_FRACTION = 0.3
 #: Its bollard pull, N: the setting that delivers CARGO_PROPELLER_THRUST at 15 knots,

@@ -93,6 +93,9 @@ def test_heave_and_pitch_raos_match_the_database(cargo, period):
     peaks = np.array([np.abs(frequency.rao(db, w, math.pi))[[2, 4]] for w in dense]).max(axis=0)
     expected = np.abs(frequency.rao(db, 2.0 * math.pi / period, math.pi))[[2, 4]]
     measured = steady_amplitudes(config, period)
+    # the figures of docs/seakeeping.md (`pytest -s` shows them)
+    print(f'cargo T {period} s: heave {measured[0]:.4f} vs {expected[0]:.4f} m/m, pitch '
+          f'{math.degrees(measured[1]):.4f} vs {math.degrees(expected[1]):.4f} deg/m')
     compared = 0
     for mode, (value, target, peak) in enumerate(zip(measured, expected, peaks)):
         if target > 0.1 * peak:

@@ -11,8 +11,9 @@ fitted from 270 degrees on, a full turn) and checks it against what real ships d
 lengths for a merchant ship at 35 degrees rudder (IMO MSC/Circ.1053, Explanatory Notes to
 the Standards for Ship Manoeuvrability, which give steady turning diameters of about 2-4 L,
 somewhat under the tactical diameter), at a steady speed of 0.3-0.6 of the approach speed
-(the speed loss of a full-form ship in a hard-over turn: Crane, Eda & Landsburg 1989,
-"Controllability", in *Principles of Naval Architecture* vol. III, SNAME).
+(the speed loss of a full-form ship in a hard-over turn as recalled from Crane, Eda &
+Landsburg 1989, "Controllability", in *Principles of Naval Architecture* vol. III, SNAME;
+not checked against the text).
 Fewer sub-steps than the thesis' 100 and 10 frames per second (the control rate) keep it
 quick; the figures are from the same functions as ``summary.json``.
 """
