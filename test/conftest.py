@@ -23,6 +23,21 @@ KINDS = ('unit', 'physics', 'e2e', 'ros')
 HERE = pathlib.Path(__file__).resolve().parent
 
 
+def pytest_configure(config):
+    config.addinivalue_line(
+        'markers', "force_model: the test is of the thesis' free-floating ship (control.mode "
+        'force: the PID force at the centre of mass, no actuators, resistance or wind), so '
+        'control.mode defaults to force in it; an explicit control.mode still wins')
+
+
+@pytest.fixture(autouse=True)
+def _force_model(request, monkeypatch):
+    """``@pytest.mark.force_model``: ``control.mode`` defaults to ``force`` (in this process)."""
+    if request.node.get_closest_marker('force_model') is not None:
+        from ship_sim.config import table
+        monkeypatch.setitem(table.DEFAULTS, 'control.mode', 'force')
+
+
 def pytest_collection_modifyitems(config, items):
     """Mark every test with the kind of the folder it lives in."""
     for item in items:

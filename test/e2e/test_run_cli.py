@@ -31,7 +31,8 @@ def test_run_writes_the_csv_contract(tmp_path):
                   '--set', 'ocean.grid_size=4', '--set', 'solver.substeps=3',
                   '--set', 'ship.initial_position=[1.0, -2.0, 0.25]',
                   '--set', 'ship.initial_orientation=[0.0, 0.0, 0.4]',
-                  '--set', 'ship.initial_velocity=[0.5, 0.0, 0.0]')
+                  '--set', 'ship.initial_velocity=[0.5, 0.0, 0.0]',
+                  '--set', 'control.mode=force')      # the free-floating ship: nothing along x
     assert result.returncode == 0, result.stderr
     assert result.stdout == '' and result.stderr == ''          # --quiet
     with open(out / 'trajectory.csv', newline='') as stream:

@@ -15,6 +15,9 @@ from ship_sim.dynamics.simulation import Simulation
 from ship_sim.geometry.rotation import yaw_from_quaternion
 from ship_sim.hull.loading import load_hull
 
+# Every test here is of the thesis' PID force at the centre of mass (control.mode force).
+pytestmark = pytest.mark.force_model
+
 CALM = {'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
         'solver.frame_rate': 10.0, 'solver.substeps': 4}
 AIR = {**CALM, 'ocean.sea_level': -1.0e4}        # far above the water: no hydrostatics

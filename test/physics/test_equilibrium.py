@@ -288,6 +288,7 @@ def test_free_roll_and_heave_periods_match_the_report():
     assert period == pytest.approx(rep.roll_period, rel=3e-4)
 
 
+@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
 @pytest.mark.parametrize('mesh, force_method', [('builtin:torus', 'centroid'),
                                                 ('builtin:box', 'centroid'),
                                                 ('builtin:torus', 'clipped'),

@@ -20,13 +20,17 @@ from ship_sim.dynamics.simulation import Simulation
 from ship_sim.errors import ParameterError
 from ship_sim.hull.loading import load_hull
 
+# Convergence orders of the free-floating hull (control.mode force: no per-frame actuator hold).
+pytestmark = pytest.mark.force_model
+
 FRAME_RATE = 5.0      # Hz: frames of 0.2 s
 FRAMES = 20           # 4 s, about two heave periods
 AMPLITUDE = 0.3       # m, initial heave offset (draft 1 m, freeboard 1 m)
 
 HEAVE = Config({'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
                 'solver.frame_rate': FRAME_RATE, 'solver.rotation': 'thesis',
-                'ship.initial_position': [0.0, 0.0, AMPLITUDE]})
+                'ship.initial_position': [0.0, 0.0, AMPLITUDE],
+                'control.mode': 'force'})   # built at import: the force_model mark comes later
 
 PID_Z = {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': [0.0, 0.0, 2.0],
          'pid.ki': [0.0, 0.0, 1.0], 'pid.kd': [0.0, 0.0, 0.8]}

@@ -22,6 +22,9 @@ from ship_sim.ocean import dispersion
 from ship_sim.ocean.surface import OceanSurface
 from ship_sim.seakeeping import timedomain
 
+# Capytaine's RAOs are of the free-floating hull (control.mode force: no thrust or resistance).
+pytestmark = pytest.mark.force_model
+
 cpt = pytest.importorskip('capytaine')
 
 BOX = {'ship.mesh': 'builtin:box', 'density': RHO, 'gravity': G, 'solver.substeps': 4,
