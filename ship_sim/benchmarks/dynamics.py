@@ -22,6 +22,9 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
 - ``hydrodynamics.model: linear`` on the cargo: the radiation memory, the linear kick and the
   excitation sum per frame, each as a fraction of the thesis' frame, side by side
   (:func:`_seakeeping_cost`; target radiation + excitation <= 10 %);
+- ``hydrodynamics.froude_krylov`` nonlinear against linear on the cargo (linear model): the
+  whole step per frame with each, side by side in interleaved rounds, their ratio and the
+  depth levels' FFTs (:func:`_froude_krylov_cost`);
 - ``solver.precision`` float32 against float64, timed alternately, for the centroid rule and
   the level waterline: the ratio, triangle evaluations per second and the whole step's
   real-time factor (:func:`_precision_rows`; targets torus >= 30x, cargo >= 3x, >= 4e8
@@ -338,6 +341,53 @@ def _seakeeping_cost(config: Config, quick: bool) -> str:
             f"{'met' if ratio <= SEAKEEPING_TARGET else 'NOT met'})")
 
 
+def _froude_krylov_cost(config: Config, quick: bool) -> str:
+    """hydrodynamics.froude_krylov nonlinear against linear (hydrodynamics.model linear, the
+    cargo at the thesis' settings, each with an ocean of its own): CPU ms per whole step,
+    interleaved rounds, best of each, the ratio, and the part spent on the depth levels'
+    FFTs (ship_sim/ocean/pressure.py)."""
+    cfg = config.replace({**THESIS, 'ship.mesh': 'builtin:cargo',
+                          'hydrodynamics.model': 'linear'})
+    hull = load_hull(cfg)
+    sims = {}
+    for choice in ('linear', 'nonlinear'):
+        sim = _own_ocean(cfg.replace({'hydrodynamics.froude_krylov': choice}), hull)
+        if sim.hydrodynamics_note:
+            return f'froude_krylov nonlinear: not measured, {sim.hydrodynamics_note}'
+        sim.step(1)                              # compile / load the numba cache
+        sims[choice] = sim
+    levels = sims['nonlinear']._pressure
+    spent = [0.0]
+    compute = levels.at_time
+
+    def timed(t):
+        begin = _cpu()
+        result = compute(t)
+        spent[0] += _cpu() - begin
+        return result
+
+    levels.at_time = timed
+    frames, rounds = (1, 2) if quick else (2, CHUNKS)
+    best = {'linear': float('inf'), 'nonlinear': float('inf'), 'levels': float('inf')}
+    try:
+        for _ in range(rounds):
+            for choice, sim in sims.items():
+                spent[0] = 0.0
+                seconds = _timed_frames(sim, frames)[0] / frames
+                if seconds < best[choice]:
+                    best[choice] = seconds
+                    if choice == 'nonlinear':
+                        best['levels'] = spent[0] / frames
+    finally:
+        del levels.at_time                       # back to the class method
+    ratio = best['nonlinear'] / best['linear']
+    return ('hydrodynamics.froude_krylov (builtin:cargo, hydrodynamics.model linear, '
+            f"{len(hull.faces)} triangles, N = {cfg['ocean.grid_size']}, {levels.count} "
+            'depth levels), whole step per frame side by side: linear '
+            f"{1e3 * best['linear']:.1f} ms, nonlinear {1e3 * best['nonlinear']:.1f} ms "
+            f"(depth levels' FFTs {1e3 * best['levels']:.1f} ms) = x{ratio:.2f}")
+
+
 def _precision_rows(config: Config, quick: bool) -> None:
     """Print ``solver.precision`` float32 against float64 side by side (issue 10's targets).
 
@@ -432,3 +482,4 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
               f"kernel vs numpy after {numpy_steps} step(s): {row['agreement_m']:.1e} m; "
               f"set-up {row['setup_s']:.1f} s")
     print(_seakeeping_cost(config, quick))
+    print(_froude_krylov_cost(config, quick))

@@ -149,6 +149,11 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'radiation, added mass and linear wave excitation on the still-water hydrostatics, '
        "where a seakeeping database exists (else 'thesis', saying why).",
        choices=('thesis', 'linear'), read_only=True),
+    _p('hydrodynamics.froude_krylov', STRING, 'linear',
+       "Needs hydrodynamics.model 'linear' (no effect otherwise, saying so): 'linear': the "
+       "Froude-Krylov force inside the database's X; 'nonlinear': the incident wave pressure "
+       'with its depth decay integrated over the instantaneous wetted surface, the excitation '
+       'then the diffraction part alone.', choices=('linear', 'nonlinear'), read_only=True),
     _p('hydrodynamics.roll_damping', DOUBLE, 0.0,
        "With 'linear': viscous roll damping added as a fraction of critical at the roll "
        'natural frequency (potential flow gives only 0.003-0.03).', '',

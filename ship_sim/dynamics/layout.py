@@ -97,6 +97,11 @@ HYDRODYNAMICS_MODELS = {'thesis': HYDRODYNAMICS_THESIS, 'linear': HYDRODYNAMICS_
 PRECISION_FLOAT64 = 0
 PRECISION_FLOAT32 = 1
 PRECISIONS = {'float64': PRECISION_FLOAT64, 'float32': PRECISION_FLOAT32}
+# hydrodynamics.froude_krylov (ship_sim/dynamics/kernel/froude_krylov.py): the linear FK force
+# inside X, or the incident pressure integrated on the instantaneous wetted surface
+FROUDE_KRYLOV_LINEAR = 0
+FROUDE_KRYLOV_NONLINEAR = 1
+FROUDE_KRYLOV_MODELS = {'linear': FROUDE_KRYLOV_LINEAR, 'nonlinear': FROUDE_KRYLOV_NONLINEAR}
 
 # --- state vector ---------------------------------------------------------------------------
 STATE = Layout('state', 'S_', (
@@ -229,6 +234,8 @@ PARAMS = Layout('params', 'P_', (
     Field('hull_linear_on', 1, '1 = linear hull derivatives on (vessel.linear_derivatives)'),
     Field('hull_linear', 4, '1/2 rho (L^2 Y_v, L^3 Y_r, L^3 N_v, L^4 N_r) primed, midship'),
     Field('hull_arm', 1, 'model x of midship relative to the COM, m'),
+    # hydrodynamics.froude_krylov nonlinear (ship_sim/dynamics/kernel/froude_krylov.py)
+    Field('wave_depth', 1, 'water depth h of the stretched incident pressure, m (0 = deep)'),
 ))
 P_DENSITY = PARAMS.offset('density')
 P_GRAVITY = PARAMS.offset('gravity')
@@ -278,6 +285,7 @@ P_WIND_ARM = PARAMS.offset('wind_arm')
 P_HULL_LINEAR_ON = PARAMS.offset('hull_linear_on')
 P_HULL_LINEAR = PARAMS.offset('hull_linear')
 P_HULL_ARM = PARAMS.offset('hull_arm')
+P_WAVE_DEPTH = PARAMS.offset('wave_depth')
 VESSEL_STRIPS = PARAMS.field('strip_x').size
 VESSEL_CURVE_POINTS = PARAMS.field('curve_speed').size
 PARAM_SIZE = PARAMS.size
@@ -293,6 +301,7 @@ MODES = Layout('modes', 'M_', (
     Field('hydrodynamics', 1, 'HYDRODYNAMICS_THESIS or HYDRODYNAMICS_LINEAR'),
     Field('vessel', 1, '1: thrust, resistance and wind in the kick (control.mode actuators)'),
     Field('precision', 1, 'PRECISION_FLOAT64 or PRECISION_FLOAT32 (the triangle sums)'),
+    Field('froude_krylov', 1, 'FROUDE_KRYLOV_LINEAR or FROUDE_KRYLOV_NONLINEAR'),
 ))
 M_SUBSTEPS = MODES.offset('substeps')
 M_ROTATION = MODES.offset('rotation')
@@ -303,6 +312,7 @@ M_FIXED_VELOCITY = MODES.offset('fixed_velocity')
 M_HYDRODYNAMICS = MODES.offset('hydrodynamics')
 M_VESSEL = MODES.offset('vessel')
 M_PRECISION = MODES.offset('precision')
+M_FROUDE_KRYLOV = MODES.offset('froude_krylov')
 MODE_SIZE = MODES.size
 
 # --- output vector --------------------------------------------------------------------------
@@ -406,6 +416,7 @@ LAYOUTS = {'STATE_SIZE': STATE, 'TRI_COLS': TRIANGLE, 'VERTEX_COLS': VERTEX,
 __all__ = (['Field', 'Layout', 'LAYOUTS', 'HYDRO_CENTROID', 'HYDRO_CLIPPED', 'HYDRO_METHODS',
             'HYDRODYNAMICS_THESIS', 'HYDRODYNAMICS_LINEAR', 'HYDRODYNAMICS_MODELS', 'HYDRO',
             'PRECISION_FLOAT32', 'PRECISION_FLOAT64', 'PRECISIONS', 'SINGLE',
+            'FROUDE_KRYLOV_LINEAR', 'FROUDE_KRYLOV_NONLINEAR', 'FROUDE_KRYLOV_MODELS',
             'ROTATION_MOMENTUM', 'ROTATION_MODES', 'ROTATION_THESIS', 'STATE', 'TRIANGLE',
             'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL', 'VESSEL_STRIPS',
             'VESSEL_CURVE_POINTS']

@@ -34,6 +34,7 @@ from ship_sim.errors import InstabilityError, MeshError, ParameterError
 from ship_sim.geometry import rotation
 from ship_sim.hull.equilibrium import solve_equilibrium
 from ship_sim.hull.loading import Hull, load_hull
+from ship_sim.ocean import pressure
 from ship_sim.ocean.shared import shared_surface
 from ship_sim.ocean.surface import OceanSurface
 from ship_sim.seakeeping import timedomain
@@ -103,6 +104,17 @@ class Simulation:
         # ready LinearModel); None runs the thesis' model, hydrodynamics_note says why
         self._hydro, self.hydrodynamics_note = timedomain.for_simulation(
             config, self.hull, self.ocean, hydrodynamics)
+        # hydrodynamics.froude_krylov nonlinear: the incident pressure's depth levels
+        self._pressure = None
+        if config['hydrodynamics.froude_krylov'] == 'nonlinear':
+            if self._hydro is None:
+                self.hydrodynamics_note = ' '.join(filter(None, (
+                    self.hydrodynamics_note, 'hydrodynamics.froude_krylov nonlinear has no '
+                    'effect: it needs hydrodynamics.model linear (running thesis).')))
+            else:
+                self._pressure = pressure.PressureLevels(
+                    self.ocean, float(config['solver.frame_rate']),
+                    pressure.hull_reach(self.hull.vertices, self.hull.center_of_mass))
         if self.hydrodynamics_note:
             logging.getLogger(__name__).info(self.hydrodynamics_note)
         self._configure()
@@ -239,6 +251,9 @@ class Simulation:
                                                      self._kick_coef)
             modes[layout.M_HYDRODYNAMICS] = layout.HYDRODYNAMICS_LINEAR
             modes[layout.M_FLAT] = 1    # the mesh integral: the still-water pressure only
+        if self._pressure is not None:  # ... or the incident one (kernel/froude_krylov.py)
+            modes[layout.M_FROUDE_KRYLOV] = layout.FROUDE_KRYLOV_NONLINEAR
+            self._params[layout.P_WAVE_DEPTH] = self.ocean.depth
         self._modes = modes
         self._key_times = ctl.trajectory_times
         self._key_pos = ctl.trajectory_positions
@@ -298,8 +313,13 @@ class Simulation:
         eta, rate = self._kernel_grids(self._grid)
         out = np.zeros(layout.OUT_SIZE)
         self._state[layout.S_TIME] = self._grid_time
-        kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
-                                 eta, rate, eta, rate, out)
+        if self._pressure is not None:
+            levels = self._pressure.levels(self._frame)
+            kernel.froude_krylov_world(self._state, self._tri, self._verts, p, eta, rate, eta,
+                                       rate, levels, levels, self._pressure.level_z, out)
+        else:
+            kernel.hydrostatic_world(self._state, self._tri, self._verts, p, self._modes,
+                                     eta, rate, eta, rate, out)
         return self._make_state(out[OUT.span('force')],
                                 out[OUT.span('torque')], out[layout.O_WET_AREA])
 
@@ -314,8 +334,9 @@ class Simulation:
 
     def _kernel_grids(self, grids: tuple) -> tuple:
         """The grids the kernel integrates the pressure on: still water under the linear
-        model (the waves enter as its excitation, not counted twice)."""
-        if self._hydro is None:
+        model (the waves enter as its excitation, not counted twice), the incident surface
+        with ``hydrodynamics.froude_krylov: nonlinear`` (the excitation then diffraction only)."""
+        if self._hydro is None or self._pressure is not None:
             return grids
         zero = np.zeros((1, 1))
         return zero, zero
@@ -375,9 +396,16 @@ class Simulation:
                 self.vessel.update(self, 1.0 / self.frame_rate, p)
             if self._hydro is not None:
                 self._hydro.set_excitation(p, self._state, self._axes, self._bow, t0, t1)
-            kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
-                                 self._drift_coef, self._kick_coef, self._key_times,
-                                 self._key_pos, start[0], start[1], stop[0], stop[1], out)
+            if self._pressure is None:
+                kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
+                                     self._drift_coef, self._kick_coef, self._key_times,
+                                     self._key_pos, start[0], start[1], stop[0], stop[1], out)
+            else:                            # the incident pressure's levels at both ends
+                kernel.advance_frame_levels(
+                    self._state, self._tri, self._verts, p, self._modes, self._drift_coef,
+                    self._kick_coef, self._key_times, self._key_pos, start[0], start[1],
+                    stop[0], stop[1], self._pressure.levels(self._frame),
+                    self._pressure.levels(self._frame + 1), self._pressure.level_z, out)
             self._frame += 1
             self._state[layout.S_TIME] = t1
             self._grid = end

@@ -22,7 +22,7 @@ and packs them into the parameter block the kernel reads
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import Optional
 
@@ -186,6 +186,16 @@ class LinearModel:
     radiation_omega: np.ndarray         # (R,) rad/s of added_mass
     added_mass: np.ndarray              # (R, 6, 6), for the natural periods
     stiffness: np.ndarray               # (6, 6) hydrostatic stiffness (roll damping scale)
+    #: (W, D, 6) complex, the diffraction part of ``excitation`` (X - X_FK), or None
+    diffraction: Optional[np.ndarray] = None
+
+    def diffraction_only(self) -> 'LinearModel':
+        """This model with the excitation X - X_FK (hydrodynamics.froude_krylov nonlinear:
+        the FK part is the mesh integral of the incident pressure); ShipSimError without one."""
+        if self.diffraction is None:
+            raise ShipSimError('the hydrodynamic database holds no separate diffraction force '
+                               '(hydrodynamics.froude_krylov nonlinear needs X - X_FK).')
+        return replace(self, excitation=np.asarray(self.diffraction, complex))
 
     @classmethod
     def from_dataset(cls, dataset, radiation: Optional[StateSpace] = None) -> 'LinearModel':
@@ -221,8 +231,13 @@ class LinearModel:
         h = np.argsort(headings)
         stiffness = (np.asarray(dataset['hydrostatic_stiffness'].values, float)
                      if 'hydrostatic_stiffness' in dataset else np.zeros((6, 6)))
+        diffraction = None
+        if 'diffraction_force' in dataset:
+            diff = dataset['diffraction_force'].transpose('omega', 'wave_direction',
+                                                          'influenced_dof')
+            diffraction = np.asarray(diff.values)[keep][o][:, h]
         return cls(a_inf, radiation, exc_omega[o], headings[h], table[o][:, h], omega, added,
-                   stiffness)
+                   stiffness, diffraction)
 
     def excitation_at(self, omega: np.ndarray, heading: np.ndarray) -> np.ndarray:
         """X (len, 6) at each (omega, relative heading): linear in omega (held below the
@@ -555,8 +570,11 @@ def model_from_database(database, radiation: Optional[StateSpace] = None) -> Lin
     headings = np.mod(np.asarray(database.headings, float), 2 * math.pi)
     h = np.argsort(headings)
     excitation = np.asarray(database.excitation, complex)[finite][:, h]
+    diffraction = getattr(database, 'diffraction', None)
+    if diffraction is not None:
+        diffraction = np.asarray(diffraction, complex)[finite][:, h]
     model = LinearModel(a_inf, radiation, omega, headings[h], excitation, omega, added,
-                        np.asarray(database.stiffness, float))
+                        np.asarray(database.stiffness, float), diffraction)
     if database.key:
         _MODELS[cache_key] = model
     return model
@@ -653,6 +671,12 @@ def for_simulation(config, hull, ocean, model: Optional[LinearModel] = None
             return None, (f'hydrodynamics.model linear unavailable: '
                           f'{str(error).rstrip(".")}; using thesis.')
         source = database.source
+    if config['hydrodynamics.froude_krylov'] == 'nonlinear':
+        try:                 # the FK force is the kernel's integral of the incident pressure
+            model = model.diffraction_only()
+        except ShipSimError as error:
+            return None, (f'hydrodynamics.model linear unavailable: '
+                          f'{str(error).rstrip(".")}; using thesis.')
     excitation = Excitation.from_ocean(model, ocean)
     if config['ocean.spectrum'] == 'regular':
         excitation.ramp_time = float(config['ocean.wave_ramp_time'])

@@ -242,8 +242,8 @@ def test_second_start_loads_the_compiled_frame_from_the_cache():
 def test_the_cache_is_keyed_to_every_file_the_kernel_inlines(tmp_path):
     """An edit of any file the kernel is built of recompiles it (numba alone would only look
     at each function's own file and keep running stale inlined code)."""
-    modules = (kernel.forces, kernel.frame, kernel.radiation, kernel.rigid, kernel.terms,
-               kernel.vessel, kernel.window)
+    modules = (kernel.forces, kernel.frame, kernel.froude_krylov, kernel.radiation,
+               kernel.rigid, kernel.terms, kernel.vessel, kernel.window)
     expected = kernel.caching.sources_digest(
         [m.__file__ for m in modules] + [kernel.caching.__file__, kernel.layout.__file__,
                                          kernel.control.__file__, rotation.__file__,

@@ -12,6 +12,8 @@ One module per concern:
 - :mod:`~ship_sim.dynamics.kernel.window`: the ocean window under the hull and the surface
   height there (the sampler itself is :mod:`ship_sim.ocean.sampler`);
 - :mod:`~ship_sim.dynamics.kernel.terms`: PID, heading controller and damping terms;
+- :mod:`~ship_sim.dynamics.kernel.froude_krylov`: the incident wave pressure on the
+  instantaneous wetted surface (``hydrodynamics.froude_krylov: nonlinear``);
 - :mod:`~ship_sim.dynamics.kernel.radiation`: the linear seakeeping kick (Cummins' radiation
   states, added mass, wave excitation, viscous roll damping);
 - :mod:`~ship_sim.dynamics.kernel.vessel`: thrust, manoeuvring resistance and wind
@@ -26,11 +28,12 @@ Nothing allocates inside the sub-step loop.  Every function is compiled with ``c
 of, so an edit of any of them recompiles it.
 """
 from ship_sim.dynamics import control, layout
-from ship_sim.dynamics.kernel import (caching, forces, frame, radiation, rigid, terms, vessel,
-                                      window)
+from ship_sim.dynamics.kernel import (caching, forces, frame, froude_krylov, radiation, rigid,
+                                      terms, vessel, window)
 from ship_sim.dynamics.kernel.forces import (active_rows, evaluate, hydrostatic_body,
                                              hydrostatic_world, make_window)
-from ship_sim.dynamics.kernel.frame import advance_frame
+from ship_sim.dynamics.kernel.frame import advance_frame, advance_frame_levels
+from ship_sim.dynamics.kernel.froude_krylov import froude_krylov_world
 from ship_sim.dynamics.kernel.rigid import (drift, state_matrix, sync_angular,
                                             world_inertia_apply, world_inverse_inertia_apply)
 from ship_sim.dynamics.kernel.window import (fill_window, grid_bound, hermite_basis,
@@ -40,11 +43,12 @@ from ship_sim.dynamics.layout import *  # noqa: F401,F403  (the calling conventi
 from ship_sim.geometry import rotation
 from ship_sim.ocean import sampler
 
-caching.bind_to_sources((forces, frame, radiation, rigid, terms, vessel, window),
-                        (caching, control, forces, frame, layout, radiation, rigid, rotation,
-                         sampler, terms, vessel, window))
+caching.bind_to_sources((forces, frame, froude_krylov, radiation, rigid, terms, vessel, window),
+                        (caching, control, forces, frame, froude_krylov, layout, radiation,
+                         rigid, rotation, sampler, terms, vessel, window))
 
-__all__ = ['active_rows', 'advance_frame', 'drift', 'evaluate', 'fill_window', 'grid_bound',
+__all__ = ['active_rows', 'advance_frame', 'advance_frame_levels', 'drift', 'evaluate',
+           'fill_window', 'froude_krylov_world', 'grid_bound',
            'hermite_basis', 'hull_in_window', 'hydrostatic_body', 'hydrostatic_world',
            'make_window', 'setup_window', 'state_matrix', 'sync_angular',
            'WINDOW_NODES_PER_SAMPLE', 'world_inertia_apply', 'world_inverse_inertia_apply',

@@ -12,13 +12,16 @@ and in ``control.mode: actuators`` thrust, resistance and wind
 (:mod:`ship_sim.dynamics.kernel.vessel`).
 With ``hydrodynamics.model: linear`` the kick is Cummins' (added mass, radiation memory, wave
 excitation, viscous roll damping) between two half flows of the radiation states
-(:mod:`ship_sim.dynamics.kernel.radiation`).
+(:mod:`ship_sim.dynamics.kernel.radiation`); with ``hydrodynamics.froude_krylov: nonlinear``
+its pressure load is the incident pressure on the instantaneous wetted surface
+(:mod:`ship_sim.dynamics.kernel.froude_krylov`, :func:`advance_frame_levels`).
 """
 from __future__ import annotations
 
 from numba import njit
 import numpy as np
 
+from ship_sim.dynamics.kernel import froude_krylov
 from ship_sim.dynamics.kernel.forces import (evaluate_at_precision, make_window, report_load,
                                              single_workspace)
 from ship_sim.dynamics.kernel.radiation import linear_apply_load, radiation_flow
@@ -27,24 +30,40 @@ from ship_sim.dynamics.kernel.terms import (control, integrals_after, integrals_
                                             switches, velocity_flow)
 from ship_sim.dynamics.kernel.vessel import vessel_load
 from ship_sim.dynamics.layout import (C_FORCE, C_TORQUE_Z, CONTROL_SIZE, HYDRODYNAMICS_LINEAR,
-                                      L_FORCE, L_TORQUE, LOAD_SIZE, M_HYDRODYNAMICS,
+                                      L_FORCE, L_TORQUE, LOAD_SIZE, M_FROUDE_KRYLOV,
+                                      M_HYDRODYNAMICS,
                                       M_SUBSTEPS, M_VESSEL, O_EVALUATIONS, P_FIRST_MOMENT,
                                       P_GRAVITY, P_MASS, P_STEP, STATE_SIZE, WIN_INFO_SIZE)
 from ship_sim.geometry.rotation import rotate
 
 
 @njit(cache=True, inline='always')
+def _pressure_load(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
+                   acc, work, levels0, levels1, level_z, fk_top):
+    """The mesh integral into acc: the incident pressure (hydrodynamics.froude_krylov
+    nonlinear, :mod:`ship_sim.dynamics.kernel.froude_krylov`) or the hydrostatic one."""
+    if modes[M_FROUDE_KRYLOV] != 0:
+        froude_krylov.evaluate(state, tri, verts, params, eta0, rate0, eta1, rate1, levels0,
+                               levels1, level_z, fk_top, rot, acc)
+    else:
+        evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
+                              winfo, rot, acc, work)
+
+
+@njit(cache=True, inline='always')
 def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot, acc,
-          forcing, nu, hload, work):
+          forcing, nu, hload, work, levels0, levels1, level_z, fk_top):
     """Velocities change by dt under the forces at the frozen pose and time (2.9, 2.11).
 
     ``forcing``: the controller's force and yaw torque (:data:`ship_sim.dynamics.layout.
     CONTROL`, zero when it is off); ``nu``, ``hload``: 6-vector scratch of the linear
     hydrodynamics (:func:`ship_sim.dynamics.kernel.radiation.linear_apply_load`); ``work``:
-    the float32 sums' arrays (:func:`ship_sim.dynamics.kernel.forces.single_workspace`).
+    the float32 sums' arrays (:func:`ship_sim.dynamics.kernel.forces.single_workspace`);
+    ``levels0``, ``levels1``, ``level_z``, ``fk_top``: the incident pressure's depth levels
+    and surface bound (:func:`advance_frame_levels`).
     """
-    evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
-                          winfo, rot, acc, work)
+    _pressure_load(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
+                   acc, work, levels0, levels1, level_z, fk_top)
     g = params[P_GRAVITY]
     fx, fy, fz = rotate(rot, acc[L_FORCE], acc[L_FORCE + 1], acc[L_FORCE + 2])
     fz -= params[P_MASS] * g
@@ -77,14 +96,28 @@ def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, w
 @njit(cache=True, nogil=True)
 def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_times, key_pos,
                   eta0, rate0, eta1, rate1, out):
+    """:func:`advance_frame_levels` without depth levels (every model but
+    ``hydrodynamics.froude_krylov: nonlinear``)."""
+    advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef, key_times,
+                         key_pos, eta0, rate0, eta1, rate1, np.zeros((2, 0, 1, 1)),
+                         np.zeros((2, 0, 1, 1)), np.zeros(1), out)
+
+
+@njit(cache=True, nogil=True)
+def advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef, key_times,
+                         key_pos, eta0, rate0, eta1, rate1, levels0, levels1, level_z, out):
     """Advance ``state`` in place by ``modes[M_SUBSTEPS]`` solver steps; fill ``out``.
 
     ``state``, ``tri`` (F rows), ``verts`` (F rows), ``params``, ``modes`` (int64) and ``out``
     are packed as :mod:`ship_sim.dynamics.layout` declares; ``drift_coef``/``kick_coef`` the
     stage coefficients of one solver step, ``key_times`` (K,) / ``key_pos`` (K, 3) the
     keyframe trajectory, ``eta*``/``rate*`` the ocean grids at P_GRID_T0 / P_GRID_T1
-    (excluding sea level).  ``out`` gets the hydrostatic force and torque about the COM
-    (world) at the end state.  Releases the GIL (several simulations can run in threads).
+    (excluding sea level).  ``levels0``/``levels1`` (2, L, N, N): the incident dynamic
+    head's depth levels (head, rate) at P_GRID_T0 / P_GRID_T1, the surface level
+    excluded, ``level_z`` (L + 1,) their stretched depths from 0 down
+    (:mod:`ship_sim.ocean.pressure`; read only with ``hydrodynamics.froude_krylov:
+    nonlinear``).  ``out`` gets the pressure force and torque about the COM (world) at the
+    end state.  Releases the GIL (several simulations can run in threads).
     """
     rot = np.empty((3, 3))
     acc = np.empty(LOAD_SIZE)
@@ -98,6 +131,9 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
     zbuf = np.zeros(state.shape[0] - STATE_SIZE)       # the radiation states' scratch
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
     work = single_workspace(tri, verts, modes, win)      # solver.precision float32 (else empty)
+    fk_top = 0.0
+    if modes[M_FROUDE_KRYLOV] != 0:                      # the incident surface's bound
+        fk_top = froude_krylov.frame_top(params, eta0, rate0, eta1, rate1)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
     evaluations = 0
@@ -128,7 +164,8 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                 if need_control:
                     control(state, params, modes, key_times, key_pos, rot, tp, tv, forcing)
                 _kick(state, kc * h, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
-                      winfo, rot, acc, forcing, nu, hload, work)
+                      winfo, rot, acc, forcing, nu, hload, work, levels0, levels1, level_z,
+                      fk_top)
                 if linear:
                     radiation_flow(state, params, modes, rot, k, nu, zbuf)
                 if need_flow:
@@ -136,7 +173,7 @@ def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_t
                                   rot, tp, tv)
                 evaluations += 1
     sync_angular(state, params, modes, rot)
-    evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
-                          winfo, rot, acc, work)
+    _pressure_load(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
+                   acc, work, levels0, levels1, level_z, fk_top)
     report_load(rot, acc, out)
     out[O_EVALUATIONS] = float((evaluations + 1) * tri.shape[0])
