@@ -23,6 +23,11 @@ from ship_sim.errors import ParameterError
 from ship_sim.seakeeping import database
 
 
+def _torus_band() -> str:
+    (low, high), count = database.band('builtin:torus')
+    return f'{count} over {low:g}-{high:g}'
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--prepare', action='store_true',
                         help='Solve the database with Capytaine and write it (cache or --out).')
@@ -30,10 +35,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='With --prepare: write the database here instead of the cache.')
     parser.add_argument('--force', action='store_true',
                         help='With --prepare: solve again even if a valid file exists.')
-    parser.add_argument('--frequencies', type=int, default=database.N_FREQUENCIES,
+    parser.add_argument('--frequencies', type=int, default=None,
                         metavar='N', help='With --prepare: number of wave frequencies '
                         f'(default {database.N_FREQUENCIES}, evenly over '
-                        f'{database.BAND[0]:g}-{database.BAND[1]:g} sqrt(g/L)).')
+                        f'{database.BAND[0]:g}-{database.BAND[1]:g} sqrt(g/L); builtin:torus '
+                        f'{_torus_band()}).')
     parser.add_argument('--headings', type=int, default=database.N_HEADINGS, metavar='N',
                         help=f'With --prepare: number of wave headings over 360 degrees '
                              f'(default {database.N_HEADINGS}).')
@@ -52,7 +58,7 @@ def _command(args: argparse.Namespace) -> str:
         words += ['--params-file', path]
     for item in args.assignments:
         words += ['--set', item]
-    if args.frequencies != database.N_FREQUENCIES:
+    if args.frequencies is not None:
         words += ['--frequencies', str(args.frequencies)]
     if args.headings != database.N_HEADINGS:
         words += ['--headings', str(args.headings)]
@@ -62,9 +68,10 @@ def _command(args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace, config: Config) -> int:
-    if args.frequencies < 4 or args.headings < 1:
+    if (args.frequencies is not None and args.frequencies < 4) or args.headings < 1:
+        given = 'the default' if args.frequencies is None else args.frequencies
         raise ParameterError(f'--frequencies expects at least 4 and --headings at least 1, got '
-                             f'{args.frequencies} and {args.headings}.')
+                             f'{given} and {args.headings}.')
     if args.coefficients:
         problem = database.hull_problem(config)
         db = database.read_user_coefficients(args.coefficients, problem)

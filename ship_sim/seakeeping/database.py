@@ -42,14 +42,26 @@ DOFS = ('Surge', 'Sway', 'Heave', 'Roll', 'Pitch', 'Yaw')
 #: Folder of the databases shipped with the package for the builtin hulls.
 DATA_DIR = Path(__file__).resolve().parent / 'data'
 #: Builtin hull -> shipped database file (made by ``ship-sim seakeeping --prepare``).
-SHIPPED = {'builtin:box': DATA_DIR / 'box.nc', 'builtin:cargo': DATA_DIR / 'cargo.nc'}
+SHIPPED = {'builtin:box': DATA_DIR / 'box.nc', 'builtin:cargo': DATA_DIR / 'cargo.nc',
+           'builtin:torus': DATA_DIR / 'torus.nc'}
 #: BEM panel edge of the builtin cargo ship (m): coarser than its 1.3 m simulation mesh.
 CARGO_BEM_EDGE = 2.5
 #: Triangles of the whole builtin box BEM mesh (about half of them wet).
 BOX_BEM_TRIANGLES = 2200
+#: Midpoint subdivisions of the builtin torus' 800-triangle simulation mesh for its BEM mesh
+#: (3,200 triangles: 1,120 wet panels, a 364-panel lid): the same flat facets, so the same
+#: displacement and waterplane at the simulation's equilibrium, but panels small enough for
+#: waves up to 8.2 rad/s (Capytaine's rule: a wavelength of at least 8 panel radii; the
+#: simulation mesh itself only up to 5.8 rad/s, and above that its B(omega) went negative).
+TORUS_BEM_SUBDIVISIONS = 1
 #: Default frequency band in units of sqrt(g / L) (L the hull's length) and its sample count.
 BAND = (0.1, 8.0)
 N_FREQUENCIES = 48
+#: Hulls whose band and count differ: the torus' ring holds an interior free surface (a
+#: moonpool) with its own resonances, each a sharp peak of B(omega) that needs several samples
+#: (see docs/seakeeping.md); its band ends where its BEM mesh stops resolving the waves, 4.4
+#: sqrt(g/L) = 7.95 rad/s, sampled every 0.1 rad/s.
+BANDS = {'builtin:torus': ((0.1, 3.95), 71)}
 #: Default wave headings: every 15 degrees.
 N_HEADINGS = 24
 #: Key format version (bump when the key's content changes).
@@ -182,8 +194,9 @@ class HullProblem:
 
 
 def bem_mesh(config: Config, hull) -> tuple[np.ndarray, np.ndarray]:
-    """The BEM mesh of the configured hull (model frame): the builtins regenerated coarser than
-    their simulation meshes (box ~2,200 triangles, cargo 2.5 m panels), files as loaded."""
+    """The BEM mesh of the configured hull (model frame): the builtins regenerated (box ~2,200
+    triangles, cargo 2.5 m panels, coarser than their simulation meshes; the torus' own mesh
+    subdivided, :data:`TORUS_BEM_SUBDIVISIONS`), files as loaded."""
     from ship_sim.geometry.mesh import clean_mesh
     from ship_sim.hull import builtin
 
@@ -197,6 +210,12 @@ def bem_mesh(config: Config, hull) -> tuple[np.ndarray, np.ndarray]:
         vertices, faces, _ = clean_mesh(*builtin.cargo_mesh(CARGO_BEM_EDGE), None,
                                         'builtin:cargo BEM mesh')
         return vertices * scale, faces
+    if name == 'builtin:torus':
+        from trimesh import remesh
+        vertices, faces = np.asarray(hull.vertices, float), np.asarray(hull.faces, np.int64)
+        for _ in range(TORUS_BEM_SUBDIVISIONS):
+            vertices, faces = remesh.subdivide(vertices, faces)
+        return vertices, faces
     return np.asarray(hull.vertices), np.asarray(hull.faces)
 
 
@@ -223,10 +242,17 @@ def hull_problem(config: Config, hull=None, mesh=None) -> HullProblem:
                        length, fields, key_of(fields))
 
 
-def default_frequencies(problem: HullProblem, count: int = N_FREQUENCIES) -> np.ndarray:
-    """``count`` frequencies evenly over :data:`BAND` times sqrt(g / L)."""
+def band(name: str) -> tuple[tuple[float, float], int]:
+    """(band in units of sqrt(g / L), default frequency count) of the hull called ``name``."""
+    return BANDS.get(name, (BAND, N_FREQUENCIES))
+
+
+def default_frequencies(problem: HullProblem, count: Optional[int] = None) -> np.ndarray:
+    """``count`` frequencies (default: the hull's, :func:`band`) evenly over its band times
+    sqrt(g / L)."""
+    (low, high), default_count = band(problem.name)
     scale = math.sqrt(problem.g / problem.length)
-    return np.linspace(BAND[0] * scale, BAND[1] * scale, count)
+    return np.linspace(low * scale, high * scale, default_count if count is None else count)
 
 
 def default_headings(count: int = N_HEADINGS) -> np.ndarray:

@@ -35,6 +35,11 @@ ORDERS = tuple(range(2, 13))
 TARGET_ERROR = 0.02
 #: A coupling pair is fitted if its peak |B_ij| exceeds this fraction of sqrt(B_ii B_jj) peaks.
 COUPLING_THRESHOLD = 0.05
+#: A mode whose peak damping B_ii stays below this fraction of omega_max M_ii (a damping ratio
+#: of ~5e-7) radiates no waves -- the yaw of a body of revolution, whose B_66 is solver noise
+#: of either sign (1e-4 kg m^2/s on the torus against 680 kg m^2 of inertia) -- and gets no
+#: fit, nor do its couplings: B is positive semi-definite, so |B_ij| <= sqrt(B_ii B_jj).
+NEGLIGIBLE_DAMPING = 1e-5
 #: Weight of the added-mass (imaginary) part of K^ against the damping (real) part: A_inf and
 #: the band's last A(omega) need not agree, and the check that counts is on B(omega).
 IMAG_WEIGHT = 0.3
@@ -198,12 +203,17 @@ def realise(numerator, denominator, pair=(2, 2)) -> PairFit:
 
 
 def coupled_pairs(db: Database, threshold: float = COUPLING_THRESHOLD) -> list[tuple]:
-    """The (i, j) pairs worth a fit: diagonals with damping, couplings above ``threshold``."""
+    """The (i, j) pairs worth a fit: diagonals with damping (more than
+    :data:`NEGLIGIBLE_DAMPING`), couplings of two such modes above ``threshold``."""
     peak = np.max(np.abs(db.radiation_damping), axis=0)  # (6, 6)
+    scale = float(np.max(db.omega)) * np.abs(np.diag(db.inertia))
+    radiates = peak.diagonal() > NEGLIGIBLE_DAMPING * scale
     pairs = []
     for i in range(6):
         for j in range(6):
             ref = np.sqrt(peak[i, i] * peak[j, j])
+            if not (radiates[i] and radiates[j]):
+                continue
             if i == j and peak[i, i] > 0.0:
                 pairs.append((i, j))
             elif i != j and ref > 0.0 and peak[i, j] > threshold * ref:

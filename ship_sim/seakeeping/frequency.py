@@ -118,6 +118,36 @@ def damping_ratios(db: Database) -> dict:
     return out
 
 
+def free_decay(db: Database, mode: int, times, start: float = 1.0,
+               samples: int = 20000) -> np.ndarray:
+    """Linear theory's free decay of one restoring ``mode`` released from rest at ``start``.
+
+    Cummins' equation held at ``start`` until t = 0 and released has the Laplace transform
+    X(s) = start ((M + A_inf) s + K(s)) / ((M + A_inf) s^2 + s K(s) + C), on s = i w
+    X = start (B + i w (M + A)) / (C - w^2 (M + A) + i w B), whose real part is
+    start B C / |C - w^2 (M + A) + i w B|^2; x being causal,
+    x(t) = (2 / pi) int_0^inf Re X(w) cos(w t) dw (t > 0).  Evaluated over the database's band
+    (A a cubic spline, B linear, B -> 0 at w = 0) by the trapezoidal rule on ``samples``
+    points; the part above the band is left out.  All of the response, every pole of the
+    coupled hull-and-fluid system (on the torus: its heave and the moonpool's piston mode),
+    not one complex root of det Z.
+    """
+    from scipy.interpolate import CubicSpline
+
+    w = np.linspace(db.omega[-1] / samples, db.omega[-1], samples)
+    added = CubicSpline(db.omega, db.added_mass[:, mode, mode])(np.maximum(w, db.omega[0]))
+    damping = np.interp(w, np.concatenate([[0.0], db.omega]),
+                        np.concatenate([[0.0], db.radiation_damping[:, mode, mode]]))
+    mass, stiffness = db.inertia[mode, mode], db.stiffness[mode, mode]
+    real = damping * stiffness / ((stiffness - w ** 2 * (mass + added)) ** 2
+                                  + (w * damping) ** 2)
+    times = np.atleast_1d(np.asarray(times, float))
+    out = np.empty(len(times))
+    for n, t in enumerate(times):
+        out[n] = 2.0 / math.pi * start * np.trapezoid(real * np.cos(w * t), w)
+    return out
+
+
 def added_mass_ratios(db: Database) -> dict:
     """A_ii(omega_n) / M_ii at each mode's coupled natural frequency."""
     out = {}

@@ -10,12 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 
 pytest.importorskip('capytaine')
 
 from ship_sim.config import Config  # noqa: E402
-from ship_sim.hull.builtin import box_mesh  # noqa: E402
-from ship_sim.seakeeping import database, frequency  # noqa: E402
+from ship_sim.hull.builtin import box_mesh, TORUS_MAJOR_RADIUS  # noqa: E402
+from ship_sim.seakeeping import database, fit, frequency  # noqa: E402
 
 #: Reference (Capytaine 3.0, ../shared/docs/seakeeping.md): box 10 x 4 x 2 m, 40.8 t.
 BOX_PERIODS = {'heave': 3.07, 'roll': 4.26, 'pitch': 3.25}
@@ -131,6 +132,51 @@ def test_shipped_database_matches_its_hull_and_the_reference(name, periods, damp
     zeta = frequency.damping_ratios(db)
     for mode in ('heave', 'pitch'):
         assert zeta[mode] == pytest.approx(damping[mode], rel=0.15), mode
+
+
+def test_shipped_torus_database_is_the_default_hulls_and_its_fit_is_accepted():
+    """The default hull (builtin:torus) finds its shipped file by key; the band holds no
+    artefact of under-resolution or irregular frequencies (B_ii >= 0: a body in waves only
+    radiates energy); C_33 is rho g times the waterplane of the simulation mesh cut by trimesh
+    (the BEM mesh is that mesh subdivided: same facets, same waterline); every coupled pair's
+    state-space fit is accepted and its stacked realisation reproduces B(omega) within 5 % of
+    the pair's peak over the band."""
+    path = database.SHIPPED['builtin:torus']
+    if not path.is_file():
+        pytest.fail(f'{path} is missing: ship-sim seakeeping --prepare makes it')
+    config = Config.load([], [])
+    assert config['ship.mesh'] == 'builtin:torus'
+    db, sentence = database.find(config)
+    assert db is not None, sentence
+    assert db.source == str(path)
+    assert 'ship-sim seakeeping --prepare' in db.dataset.attrs['ship_sim_command']
+    for i in range(6):
+        damping = db.radiation_damping[:, i, i]
+        noise = 1e-6 * db.omega[-1] * db.inertia[i, i]    # a damping ratio of 5e-7
+        assert damping.min() >= -noise, database.DOFS[i]
+    # the simulation mesh cut at its equilibrium waterline by trimesh: outer ring minus inner
+    hull = database.hull_problem(config).hull
+    waterline = float(hull.center_of_mass[2]) - db.key_fields['draft_pose'][0]
+    cut = trimesh.intersections.mesh_plane(
+        trimesh.Trimesh(np.asarray(hull.vertices), np.asarray(hull.faces), process=False),
+        [0.0, 0.0, 1.0], [0.0, 0.0, waterline])
+    a, b = cut[:, 0, :2], cut[:, 1, :2]
+    wedges = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+    outer = np.hypot(*(0.5 * (a + b)).T) > TORUS_MAJOR_RADIUS
+    waterplane = wedges[outer].sum() - wedges[~outer].sum()
+    assert db.stiffness[2, 2] == pytest.approx(db.rho * db.g * waterplane, rel=1e-3)
+    model = fit.fit_radiation(db)                 # FitError if any pair misses B by > 5 %
+    assert {(0, 4), (4, 0), (2, 2), (4, 4)} <= set(model.pairs)
+    assert np.max(np.linalg.eigvals(model.a).real) < 0.0
+    response = fit.kernel_response(model, db.omega)
+    for i, j in model.pairs:
+        peak = np.max(np.abs(db.radiation_damping[:, i, j]))
+        error = np.max(np.abs(response[:, i, j].real - db.radiation_damping[:, i, j]))
+        assert error <= 0.05 * peak, (database.DOFS[i], database.DOFS[j])
+    omega_n = 2.0 * math.pi / frequency.natural_periods(db)['heave']
+    low = float(db.omega[0])
+    assert abs(frequency.rao(db, low, math.pi)[2]) == pytest.approx(
+        1.0, abs=2.0 * (low / omega_n) ** 2)       # long waves: the ring follows the surface
 
 
 def test_a_users_capytaine_file_without_key_is_read_as_their_own_coefficients(coarse, tmp_path):
