@@ -365,16 +365,15 @@ def _open(path: Path):
         raise DatabaseError(f"database file '{path}' is not a readable NetCDF dataset "
                             f'({str(error).splitlines()[0][:120] if str(error) else "corrupt"}).'
                             ) from None
-    try:
-        from capytaine.io.xarray import merge_complex_values
-        dataset = merge_complex_values(dataset)
-    except ImportError:  # merge by hand: Capytaine writes complex values as a 'complex' axis
-        for name in list(dataset.data_vars):
-            if 'complex' in dataset[name].dims:
-                var = dataset[name]
-                dataset[name] = var.sel(complex='re') + 1j * var.sel(complex='im')
-        if 'complex' in dataset.dims:
-            dataset = dataset.drop_dims('complex')
+    # Capytaine writes complex values as a 'complex' axis (re, im): merged here by hand, not by
+    # capytaine.io.xarray.merge_complex_values, whose import (all of Capytaine) would add a
+    # second to every start of the linear model
+    for name in list(dataset.data_vars):
+        if 'complex' in dataset[name].dims:
+            var = dataset[name]
+            dataset[name] = var.sel(complex='re') + 1j * var.sel(complex='im')
+    if 'complex' in dataset.dims:
+        dataset = dataset.drop_dims('complex')
     return dataset
 
 

@@ -13,7 +13,7 @@ at zero speed", Modeling, Identification and Control 29(1), 2008, derive), fitte
 least squares with Sanathanan-Koerner re-weighting on frequencies scaled by the band's centre.
 Poles found in the right half plane are reflected into the left one and the numerator refitted;
 a pair whose stable fit still misses B(omega) by more than ``max_error`` is refused with its
-error (:class:`FitError`).  The realisation (controllable canonical form, scipy.signal.tf2ss) is
+error (:class:`FitError`).  The realisation (controllable canonical form, as scipy.signal.tf2ss) is
 xdot_r = A_r z + B_r xdot_j, mu_i = C_r z, stacked block-diagonally into one model of all
 pairs: z' = A z + B xdot, mu = C z.
 """
@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 import numpy as np
-from scipy import signal
 
 from ship_sim.errors import ShipSimError
 from ship_sim.seakeeping.database import Database, DOFS
@@ -142,6 +141,25 @@ def _errors(w, b, a_minus_inf, p, q) -> tuple[float, float]:
     return err_b, err_a
 
 
+def _canonical(numerator: np.ndarray, denominator: np.ndarray) -> tuple:
+    """Controllable canonical form (A, B, C) of a strictly proper numerator / denominator
+    (highest power first), the form scipy.signal.tf2ss gives, without importing scipy.signal
+    (a second of the linear model's start-up): A's first row -q_{n-1} .. -q_0 (q monic),
+    ones below the diagonal, B = e_1, C the numerator padded to n coefficients."""
+    q = np.asarray(denominator, float)
+    q = q / q[0]
+    n = len(q) - 1
+    a = np.zeros((n, n))
+    a[0, :] = -q[1:]
+    a[1:, :-1] = np.eye(n - 1)
+    b = np.zeros(n)
+    b[0] = 1.0
+    c = np.zeros(n)
+    num = np.asarray(numerator, float) / float(np.asarray(denominator, float)[0])
+    c[n - len(num):] = num
+    return a, b, c
+
+
 def fit_pair(omega, damping, added_minus_inf, pair=(2, 2), max_error: float = MAX_ERROR,
              orders=ORDERS) -> PairFit:
     """Fit one K_ij(s) to B(omega) and A(omega) - A_inf (arrays over ``omega``, rad/s)."""
@@ -180,8 +198,8 @@ def fit_pair(omega, damping, added_minus_inf, pair=(2, 2), max_error: float = MA
         raise FitError(f'the radiation fit of {name} is refused: its best stable fit misses '
                        f'B(omega) by {100 * error:.1f} % (> {100 * max_error:g} %).')
     err_b, err_a, p_s, q_s = best
-    a, bb, c, d = signal.tf2ss(p_s, q_s)
-    return PairFit(tuple(pair), p_s, q_s, a, bb[:, 0], c[0], err_b, err_a)
+    a, bb, c = _canonical(p_s, q_s)
+    return PairFit(tuple(pair), p_s, q_s, a, bb, c, err_b, err_a)
 
 
 def realise(numerator, denominator, pair=(2, 2)) -> PairFit:
@@ -198,8 +216,8 @@ def realise(numerator, denominator, pair=(2, 2)) -> PairFit:
         worst = poles[np.argmax(poles.real)]
         raise FitError(f'the radiation model of {name} is refused: it is unstable (pole '
                        f'{worst.real:.3g}{worst.imag:+.3g}j in the right half plane).')
-    a, bb, c, _ = signal.tf2ss(p, q)
-    return PairFit(tuple(pair), p, q, a, bb[:, 0], c[0], float('nan'), float('nan'))
+    a, bb, c = _canonical(p, q)
+    return PairFit(tuple(pair), p, q, a, bb, c, float('nan'), float('nan'))
 
 
 def coupled_pairs(db: Database, threshold: float = COUPLING_THRESHOLD) -> list[tuple]:
