@@ -26,6 +26,7 @@ FLEET = '''
     ocean: {spectrum: ochi, significant_wave_height: 0.54, seed: 5, grid_size: 64}
     solver: {substeps: 20}
     pid: {enabled: true, mass_normalized: true, kp: [4.0, 4.0, 0.0], kd: [4.0, 4.0, 0.0]}
+    control: {mode: force}      # the thesis' PID force: quick and exact, no thrust limit or wind
     real_time_factor: 3.0
     wave_height_rate: 4.0
     status_period: 0.0

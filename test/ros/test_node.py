@@ -40,10 +40,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FAST = {'ship.mesh': 'builtin:torus', 'ocean.grid_size': 64,
         'solver.substeps': 20, 'status_period': 0.0, 'real_time_factor': 0.0,
         'hull_rate': 0.0, 'wave_height_rate': 0.0}
-# A quick, mass-normalised PID (natural frequency 2 rad/s, critically damped).
+# A quick, mass-normalised PID (natural frequency 2 rad/s, critically damped): the thesis'
+# PID force at the centre of mass (control.mode force), which no thruster limit holds back.
 QUICK_PID = {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': [4.0, 4.0, 0.0],
              'pid.kd': [4.0, 4.0, 0.0], 'ocean.spectrum': 'flat',
-             'ocean.significant_wave_height': 0.0}
+             'ocean.significant_wave_height': 0.0, 'control.mode': 'force'}
 
 
 def seconds(stamp):
@@ -181,10 +182,22 @@ def test_live_parameters_change_the_running_simulation(rig):
 
 
 # ------------------------------------------------------------------------------ topics
-def test_the_node_offers_exactly_the_topic_table(rig):
-    """Publishers and subscriptions in the ROS graph = ship_sim.ros.topics (names, types, QoS)."""
-    node = rig.node(FAST)
+@pytest.mark.parametrize('mode', ['force', 'auto'])
+def test_the_node_offers_exactly_the_topic_table(rig, mode):
+    """Publishers and subscriptions in the ROS graph = ship_sim.ros.topics (names, types, QoS);
+    in the default auto mode the torus' four azimuths add the vessel's topics."""
+    node = rig.node(FAST, {'control.mode': mode})
     expected = {('/' + t.name.lstrip('/'), t.type) for t in PUBLISHED}
+    subscribed = {('/' + t.name, t.type) for t in SUBSCRIBED}
+    if mode == 'auto':
+        azimuths = [a.name for a in node.simulation.vessel.actuators]
+        assert len(azimuths) == 4
+        expected.add(('/actuators/state', 'sensor_msgs/msg/JointState'))
+        subscribed.add(('/cmd_vel', 'geometry_msgs/msg/TwistStamped'))
+        subscribed |= {(f'/thrusters/{name}/{what}', 'std_msgs/msg/Float64')
+                       for name in azimuths for what in ('thrust', 'angle')}
+    else:
+        assert node.simulation.vessel is None
     if importlib.util.find_spec('tf2_msgs') is None:   # tools/build_tf2_msgs.py did not run
         expected -= {('/tf', 'tf2_msgs/msg/TFMessage'), ('/tf_static', 'tf2_msgs/msg/TFMessage')}
     assert rig.spin_until(lambda: expected <= _graph_topics(node, 'publisher'), 30.0)
@@ -192,7 +205,7 @@ def test_the_node_offers_exactly_the_topic_table(rig):
         ('/parameter_events', 'rcl_interfaces/msg/ParameterEvent'),
         ('/rosout', 'rcl_interfaces/msg/Log')}
     assert published == expected
-    assert _graph_topics(node, 'subscriber') == {('/' + t.name, t.type) for t in SUBSCRIBED}
+    assert _graph_topics(node, 'subscriber') == subscribed
     for topic in PUBLISHED:
         for info in node.get_publishers_info_by_topic('/' + topic.name.lstrip('/')):
             if info.node_name != node.get_name():
@@ -363,7 +376,9 @@ def test_pacing_follows_wall_time_and_lag_never_jumps(rig, capfd):
     assert 1.5 < achieved <= 2.05
     assert rig.spin_until(lambda: any(
         kv.key == 'real_time_factor' for st in statuses for kv in st.values), 10.0)
-    assert statuses[-1].name == '/ship_sim: simulation'
+    # the simulation's status, and with actuators (the default auto mode) theirs
+    assert {st.name for st in statuses} == {'/ship_sim: simulation'} | (
+        set() if node.simulation.vessel is None else {'/ship_sim: actuators'})
 
     # An impossible factor: frames cannot keep pace, time falls behind without jumps.
     assert node.set_parameters([Parameter('real_time_factor', value=1000.0)])[0].successful
@@ -403,10 +418,12 @@ def test_use_sim_time_does_not_deadlock(rig):
 def test_instability_is_never_published(rig):
     poses = []
     rig.client.create_subscription(PoseStamped, 'pose', poses.append, STATE_QOS)
-    # A PID far too stiff for one sub-step per frame: leapfrog blows up within a few frames.
+    # A PID far too stiff for one sub-step per frame: leapfrog blows up within a few frames
+    # (the thesis' PID force, control.mode force: thrusters would cap it at their limits).
     node = rig.node(FAST, {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': 1.0e6,
                            'pid.target_position': [5.0, 0.0, 0.0], 'solver.substeps': 1,
-                           'solver.method': 'leapfrog', 'on_instability': 'pause'})
+                           'solver.method': 'leapfrog', 'on_instability': 'pause',
+                           'control.mode': 'force'})
     assert rig.spin_until(lambda: node.paused, 240.0)
     rig.spin_for(0.5)
     good = node.simulation.state   # the last good frame was restored

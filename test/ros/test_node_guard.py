@@ -27,7 +27,7 @@ from ship_sim.ros.parameters import WARN_PERIOD  # noqa: E402
 # The settings of test/unit/test_guard.py.
 CHEAP = {'ocean.grid_size': 64, 'solver.substeps': 20}
 BLOW_UP = {'ocean.grid_size': 64, 'ship.mass': 1.0, 'solver.substeps': 2,
-           'solver.method': 'leapfrog'}
+           'solver.method': 'leapfrog', 'control.mode': 'force'}
 NODE_FAST = {'status_period': 0.0, 'real_time_factor': 0.0, 'hull_rate': 0.0,
              'wave_height_rate': 0.0}
 G = 9.8

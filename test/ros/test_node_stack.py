@@ -91,7 +91,9 @@ def _diagnostics(rig, values, wait):
 def test_diagnostics_have_their_own_period(rig, capfd):
     node, received = _diagnostics(rig, {'status_period': 0.0, 'diagnostics_period': 0.2}, 2.0)
     assert len(received) >= 3, len(received)         # status_period 0 no longer silences them
-    assert received[-1].status[0].name == '/ship_sim: simulation'
+    # the simulation's status, and with actuators (the default auto mode) theirs
+    assert {st.name for msg in received for st in msg.status} == {'/ship_sim: simulation'} | (
+        set() if node.simulation.vessel is None else {'/ship_sim: actuators'})
     assert not any(' rtf = ' in line for line in capfd.readouterr().err.splitlines())
     assert node.set_parameters([rclpy.parameter.Parameter(
         'diagnostics_period', value=0.0)])[0].successful
