@@ -345,7 +345,8 @@ def _froude_krylov_cost(config: Config, quick: bool) -> str:
     """hydrodynamics.froude_krylov nonlinear against linear (hydrodynamics.model linear, the
     cargo at the thesis' settings, each with an ocean of its own): CPU ms per whole step,
     interleaved rounds, best of each, the ratio, and the part spent on the depth levels'
-    FFTs (ship_sim/ocean/pressure.py)."""
+    FFTs (ship_sim/ocean/pressure.py); for scale, the thesis' wavy step with the 'corners'
+    waterline (the same per-corner sampling and clipping, of eta alone)."""
     cfg = config.replace({**THESIS, 'ship.mesh': 'builtin:cargo',
                           'hydrodynamics.model': 'linear'})
     hull = load_hull(cfg)
@@ -356,6 +357,11 @@ def _froude_krylov_cost(config: Config, quick: bool) -> str:
             return f'froude_krylov nonlinear: not measured, {sim.hydrodynamics_note}'
         sim.step(1)                              # compile / load the numba cache
         sims[choice] = sim
+    # for scale: the thesis' wavy frame with its waterline clipped at the corners
+    sims['thesis corners'] = _own_ocean(cfg.replace({
+        'hydrodynamics.model': 'thesis', 'hydrostatics.method': 'clipped',
+        'hydrostatics.waterline': 'corners'}), hull)
+    sims['thesis corners'].step(1)
     levels = sims['nonlinear']._pressure
     spent = [0.0]
     compute = levels.at_time
@@ -368,7 +374,7 @@ def _froude_krylov_cost(config: Config, quick: bool) -> str:
 
     levels.at_time = timed
     frames, rounds = (1, 2) if quick else (2, CHUNKS)
-    best = {'linear': float('inf'), 'nonlinear': float('inf'), 'levels': float('inf')}
+    best = {name: float('inf') for name in (*sims, 'levels')}
     try:
         for _ in range(rounds):
             for choice, sim in sims.items():
@@ -385,7 +391,8 @@ def _froude_krylov_cost(config: Config, quick: bool) -> str:
             f"{len(hull.faces)} triangles, N = {cfg['ocean.grid_size']}, {levels.count} "
             'depth levels), whole step per frame side by side: linear '
             f"{1e3 * best['linear']:.1f} ms, nonlinear {1e3 * best['nonlinear']:.1f} ms "
-            f"(depth levels' FFTs {1e3 * best['levels']:.1f} ms) = x{ratio:.2f}")
+            f"(depth levels' FFTs {1e3 * best['levels']:.1f} ms) = x{ratio:.2f}; the thesis' "
+            f"wavy frame clipped at the corners {1e3 * best['thesis corners']:.1f} ms")
 
 
 def _precision_rows(config: Config, quick: bool) -> None:

@@ -14,8 +14,9 @@ Truths, none of them ship_sim's own output:
   faces by Gauss-Legendre quadrature (nonlinear FK tends to linear FK as a -> 0: the changes
   are O(a^2), at zero and twice the wave frequency, so the first harmonic at a = 1 cm is the
   linear one up to the mesh's and the levels' discretisation);
-- the box's heave and pitch RAOs in regular head waves against Capytaine's, solved in the
-  test (test/physics/coarse_box.py), with the excitation then its diffraction part only.
+- the box's heave and pitch RAOs in regular head waves (3.1 and 4.5 s) against Capytaine's,
+  solved in the test (test/physics/coarse_box.py), with the excitation then its diffraction
+  part only, within 10 % (as the linear model's own RAO test).
 """
 import math
 
@@ -27,6 +28,7 @@ from ship_sim.dynamics import kernel, layout
 from ship_sim.dynamics.kernel import froude_krylov
 from ship_sim.ocean import dispersion, pressure
 from ship_sim.ocean.surface import OceanSurface
+from ship_sim.seakeeping import timedomain
 
 G = 9.8
 RHO = 1020.0
@@ -265,3 +267,76 @@ def test_the_excitation_is_the_diffraction_part_alone():
     np.testing.assert_array_equal(linear.hydrodynamics.model.excitation, model.excitation)
     assert linear.kernel_inputs()['modes'][layout.M_FROUDE_KRYLOV] == 0
     assert sim.kernel_inputs()['modes'][layout.M_FROUDE_KRYLOV] == 1
+
+
+# --- the box's RAOs with nonlinear FK against Capytaine (solved here) ------------------------
+
+RAO_AMPLITUDE = 0.05
+RAO_PERIODS = (3.1, 4.5)
+
+
+@pytest.fixture(scope='module')
+def capytaine_box():
+    cpt = pytest.importorskip('capytaine')
+    from coarse_box import solve_box          # test/physics/coarse_box.py
+    hull = Simulation(Config({**BOX, 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
+                              'hydrodynamics.model': 'thesis'})).hull
+    dataset = solve_box(cpt, hull, headings=(math.pi,))
+    return dataset, timedomain.LinearModel.from_dataset(dataset)
+
+
+def _capytaine_rao(dataset, omega):
+    """|xi| / a of heave (m/m) and pitch (rad/m): [-w^2 (M + A) - i w B + C] xi = X."""
+    dofs = ('influenced_dof', 'radiating_dof')
+    w = dataset['omega'].values
+    finite = np.isfinite(w)
+    added = dataset['added_mass'].transpose('omega', *dofs).values[finite]
+    damping = dataset['radiation_damping'].transpose('omega', *dofs).values[finite]
+    exc = dataset['excitation_force'].transpose('omega', 'wave_direction', 'influenced_dof')
+    exc_w = exc['omega'].values
+    exc = exc.values[np.isfinite(exc_w), 0, :]
+    exc_w = exc_w[np.isfinite(exc_w)]
+
+    def at(table, i, j):
+        return np.interp(omega, w[finite], table[:, i, j])
+
+    a = np.array([[at(added, i, j) for j in range(6)] for i in range(6)])
+    b = np.array([[at(damping, i, j) for j in range(6)] for i in range(6)])
+    x = np.array([np.interp(omega, exc_w, exc[:, i].real)
+                  + 1j * np.interp(omega, exc_w, exc[:, i].imag) for i in range(6)])
+    xi = np.linalg.solve(-omega ** 2 * (dataset['inertia_matrix'].values + a) - 1j * omega * b
+                         + dataset['hydrostatic_stiffness'].values, x)
+    return abs(xi[2]), abs(xi[4])
+
+
+@pytest.mark.parametrize('period', RAO_PERIODS)
+def test_box_raos_with_nonlinear_froude_krylov_match_capytaine(capytaine_box, period):
+    """Heave and pitch RAOs in a regular head wave of 5 cm within 10 % of Capytaine's (the
+    linear model's own test allows the same): the FK force from the mesh integral, the
+    diffraction part from X."""
+    dataset, model = capytaine_box
+    ocean, _, omega = head_sea(period, RAO_AMPLITUDE, n=16)
+    ramp = 2.0 * period
+    ocean.ramp_time = ramp                    # the incident wave ramps in (grids and levels)
+    sim = Simulation(Config({**BOX, 'hydrodynamics.froude_krylov': 'nonlinear'}),
+                     ocean=ocean, hydrodynamics=model)
+    assert sim.hydrodynamics_note == '' and sim._pressure is not None
+    sim.hydrodynamics.excitation.ramp_time = ramp
+    duration = ramp + 45.0 + 3.0 * period
+    rows = []
+    for _ in range(int(duration * 20.0)):
+        state = sim.step()
+        x, y, z, w = state.orientation
+        rows.append((state.time, state.position[2],
+                     math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))))
+    rows = np.array(rows)
+    last = rows[rows[:, 0] >= duration - 3.0 * period]
+    basis = np.stack([np.ones(len(last)), np.cos(omega * last[:, 0]),
+                      np.sin(omega * last[:, 0])], axis=1)
+    expected = _capytaine_rao(dataset, omega)
+    for column, truth in zip((1, 2), expected):
+        coef, *_ = np.linalg.lstsq(basis, last[:, column], rcond=None)
+        measured = math.hypot(coef[1], coef[2]) / RAO_AMPLITUDE
+        print(f'T {period} s {("heave", "pitch")[column - 1]}: {measured:.4g} vs Capytaine '
+              f'{truth:.4g} ({100 * (measured / truth - 1):+.1f} %)')
+        assert measured == pytest.approx(truth, rel=0.10)
