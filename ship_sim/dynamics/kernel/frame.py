@@ -21,9 +21,9 @@ from __future__ import annotations
 from numba import njit
 import numpy as np
 
-from ship_sim.dynamics.kernel import froude_krylov
 from ship_sim.dynamics.kernel.forces import (evaluate_at_precision, make_window, report_load,
                                              single_workspace)
+from ship_sim.dynamics.kernel.froude_krylov import evaluate as incident_pressure_load, frame_top
 from ship_sim.dynamics.kernel.radiation import linear_apply_load, radiation_flow
 from ship_sim.dynamics.kernel.rigid import apply_load, drift, sync_angular
 from ship_sim.dynamics.kernel.terms import (control, integrals_after, integrals_before,
@@ -43,7 +43,7 @@ def _pressure_load(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, w
     """The mesh integral into acc: the incident pressure (hydrodynamics.froude_krylov
     nonlinear, :mod:`ship_sim.dynamics.kernel.froude_krylov`) or the hydrostatic one."""
     if modes[M_FROUDE_KRYLOV] != 0:
-        froude_krylov.evaluate(state, tri, verts, params, eta0, rate0, eta1, rate1, levels0,
+        incident_pressure_load(state, tri, verts, params, eta0, rate0, eta1, rate1, levels0,
                                levels1, level_z, fk_top, rot, acc)
     else:
         evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win,
@@ -133,7 +133,7 @@ def advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef
     work = single_workspace(tri, verts, modes, win)      # solver.precision float32 (else empty)
     fk_top = 0.0
     if modes[M_FROUDE_KRYLOV] != 0:                      # the incident surface's bound
-        fk_top = froude_krylov.frame_top(params, eta0, rate0, eta1, rate1)
+        fk_top = frame_top(params, eta0, rate0, eta1, rate1)
     h = params[P_STEP]
     n_stage = drift_coef.shape[0]
     evaluations = 0
