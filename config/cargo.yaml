@@ -2,7 +2,10 @@
 # default painting heavier low and slightly toward the bow, simulated on its even proxy mesh
 # and displayed with its coarse render mesh; 20 fps x 100 sub-steps of the composed solver.
 # Layer a sea and a damping variant after it (see torus.yaml); cargo_nose_heavy.yaml after
-# this file gives the §3.6 painting.
+# this file gives the §3.6 painting.  On its own (control.mode auto, the default) the ship runs
+# on its propeller, rudder and bow thruster and holds station until it gets a target; the
+# thesis presets (damping_*.yaml, pid_animation.yaml, art_storm.yaml, cargo_nose_heavy.yaml)
+# pin control.mode force, the thesis' PID force at the centre of mass.
 /**:
   ros__parameters:
     density: 1020.0                   # kg/m^3

@@ -7,6 +7,8 @@
 # Every ship names its own REP 105 frames (shipK/odom -> shipK/base_link -> ...), so no two
 # ships share a frame on /tf; their odom frames coincide (one sea, one ENU origin), so a viewer
 # of the whole fleet adds identity transforms world -> shipK/odom (docs/ros.md, "Frames and TF").
+# control.mode is the default auto: each torus holds station on its four azimuth thrusters
+# until it gets a target or cmd_vel.
 /**:
   ros__parameters:
     ship:

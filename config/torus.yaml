@@ -5,6 +5,8 @@
 #   ship_sim_node --ros-args --params-file config/torus.yaml \
 #       --params-file config/sea_mild.yaml --params-file config/damping_none.yaml
 #   ship-sim run --params-file config/torus.yaml --params-file config/sea_storm.yaml ...
+# On its own (control.mode auto, the default) the torus runs on its four azimuth thrusters and
+# holds station until it gets a target; the damping variants pin control.mode force (the thesis).
 # Write floats as floats (1020.0, not 1020); the node accepts integers for doubles anyway.
 /**:
   ros__parameters:

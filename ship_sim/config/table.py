@@ -361,10 +361,11 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        minimum=0, maximum=2**63 - 1, read_only=True),
 
     # --- vessel: actuators, allocation, manoeuvring resistance, wind, current (ship_sim/vessel/)
-    _p('control.mode', STRING, 'force',
-       "'force': the PID force at the centre of mass (the thesis); 'actuators': controllers -> "
-       "thrust allocation -> thrusters and rudders, with resistance, wind and current; 'auto' "
-       '= actuators when the hull has actuators (every builtin), else force.',
+    _p('control.mode', STRING, 'auto',
+       "'auto' = 'actuators' when the hull has actuators (every builtin hull), else 'force' "
+       "(a mesh file without vessel.actuators; logged); 'actuators': controllers -> thrust "
+       "allocation -> thrusters and rudders, with resistance, wind and current; 'force': the "
+       'PID force at the centre of mass (the thesis; config/thesis_model.yaml pins it).',
        choices=CONTROL_MODES, read_only=True),
     _p('vessel.actuators', STRING, '',
        "Actuators as a YAML/JSON list (docs/vessel.md); '' = the builtin hull's defaults, "

@@ -11,6 +11,9 @@ compiled frame, :meth:`Vessel.update`:
      tau = M (v_t - v) / T_v + its integral (time 4 T_v) + the resistance at the target
      (feed-forward), T_v = ``vessel.velocity_time_constant``; the heading held meanwhile
      when a world velocity is tracked;
+   - no target and no command yet (a ship just started or reset): station keeping at the
+     start pose (below), so wind and current do not carry an idle ship away; the first
+     target, velocity target, direct command or :meth:`stop` ends it until a reset;
    - a position target: the PID (2.24) in the horizontal plane with the ``pid.*`` gains when
      ``pid.enabled`` (else station-keeping gains of natural period ``vessel.station_period``,
      critically damped: kp = M w^2, kd = 2 M w), its world force turned into the body frame,
@@ -31,6 +34,7 @@ compiled frame, :meth:`Vessel.update`:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import logging
 import math
 from typing import Optional
 
@@ -268,6 +272,10 @@ class Vessel:
         self._body_target = None
         self._stopped = False
         self._held_heading = None
+        # until the first target or command the ship keeps its start pose (taken at the
+        # first update), so wind and current do not carry an idle ship away
+        self._hold_start = True
+        self._home = None
         self.last_saturation = SaturationReport()
 
     def snapshot(self) -> tuple:
@@ -311,6 +319,7 @@ class Vessel:
         value = _finite(newtons, f"thrust command for '{name}'", -a.max_reverse, a.max_forward)
         self._direct_thrust[name] = value
         self._stopped = False
+        self._hold_start = False
 
     def command_azimuth(self, name: str, radians) -> None:
         """Direct azimuth angle command (rad, counter-clockwise from the bow)."""
@@ -322,6 +331,7 @@ class Vessel:
             value = _finite(radians, f"azimuth command for '{name}'", low, high)
         self._direct_angle[name] = value
         self._stopped = False
+        self._hold_start = False
 
     def command_rudder(self, name: str, radians) -> None:
         """Direct rudder angle command (rad; > 0 counter-clockwise seen from above)."""
@@ -329,6 +339,7 @@ class Vessel:
         low, high = a.angle_range
         self._direct_angle[name] = _finite(radians, f"rudder command for '{name}'", low, high)
         self._stopped = False
+        self._hold_start = False
 
     def clear_commands(self, name: Optional[str] = None) -> None:
         """Drop the direct commands of ``name`` (None: of every actuator)."""
@@ -350,6 +361,7 @@ class Vessel:
             self._velocity_integral[:] = 0.0
         self._body_target = target
         self._stopped = False
+        self._hold_start = False
 
     def clear_velocity_target(self) -> None:
         self._body_target = None
@@ -374,11 +386,13 @@ class Vessel:
         self.clear_commands()
         self.clear_velocity_target()
         self._stopped = True
+        self._hold_start = False
 
     def resume(self) -> None:
         """A new target arrived (Simulation.set_target): the autopilot acts again."""
         self._stopped = False
         self._held_heading = None
+        self._hold_start = False
 
     @property
     def stopped(self) -> bool:
@@ -430,7 +444,12 @@ class Vessel:
             demand[2] = yaw_torque
             return demand
         if not position_set:
-            return None
+            if not self._hold_start or self._direct_thrust or self._direct_angle:
+                return None
+            if self._home is None:                   # the start pose, kept until an input
+                self._home = (sim.state.position.copy(), heading)
+            return self._station(sim, heading, body, water, dt, self._home[0],
+                                 (0.0, 0.0, 0.0), self._home[1])
         settings = control_settings(cfg, self.mass, self.yaw_inertia, targets)
         if settings.use_trajectory:
             target_p, target_v = trajectory_target(cfg['pid.trajectory_times'],
@@ -439,26 +458,15 @@ class Vessel:
                 target_v = np.asarray(targets.velocity, float)
         else:
             target_p, target_v = settings.target_position, settings.target_velocity
+        if not cfg['pid.enabled']:
+            if self._held_heading is None:
+                self._held_heading = heading
+            return self._station(sim, heading, body, water, dt, target_p, target_v,
+                                 self._held_heading)
         p = sim.state.position
         vel = sim.state.velocity
         error = np.asarray(target_p, float)[:2] - p[:2]
         c, s = math.cos(heading), math.sin(heading)
-        if not cfg['pid.enabled']:
-            # station keeping: a speed towards the target the ship can still stop from
-            # (v = min(w d, sqrt(2 a d)), a half the weakest braking the actuators give),
-            # tracked by the velocity loop, the heading held
-            omega = 2.0 * math.pi / float(cfg['vessel.station_period'])
-            distance = float(np.hypot(*error))
-            speed = min(omega * distance, math.sqrt(2.0 * self._braking() * distance))
-            wanted = np.asarray(target_v, float)[:2] + (
-                error * (speed / distance) if distance > 0.0 else 0.0)
-            if self._held_heading is None:
-                self._held_heading = heading
-            demand = self._velocity_loop((c * wanted[0] + s * wanted[1],
-                                          -s * wanted[0] + c * wanted[1], 0.0),
-                                         body, water, dt, tau_v)
-            demand[2] = self._heading_loop(sim, heading, r, dt, self._held_heading)
-            return demand
         # the thesis' PID (2.24) with the pid.* gains, in the horizontal plane
         kp, ki, kd = settings.kp[:2], settings.ki[:2], settings.kd[:2]
         if not self.last_saturation.saturated:              # anti-windup
@@ -472,6 +480,25 @@ class Vessel:
         yaw_torque = self._heading_loop(sim, heading, r, dt)
         demand[2] = (yaw_torque if yaw_torque is not None
                      else self._velocity_loop((0.0, 0.0, 0.0), body, water, dt, tau_v)[2])
+        return demand
+
+    def _station(self, sim, heading, body, water, dt, target_p, target_v,
+                 held_heading) -> np.ndarray:
+        """Station keeping: a speed towards the target the ship can still stop from
+        (v = min(w d, sqrt(2 a d)), a half the weakest braking the actuators give), tracked
+        by the velocity loop, the heading held at ``held_heading`` (or the targeted one)."""
+        cfg = self.config
+        error = np.asarray(target_p, float)[:2] - sim.state.position[:2]
+        c, s = math.cos(heading), math.sin(heading)
+        omega = 2.0 * math.pi / float(cfg['vessel.station_period'])
+        distance = float(np.hypot(*error))
+        speed = min(omega * distance, math.sqrt(2.0 * self._braking() * distance))
+        wanted = np.asarray(target_v, float)[:2] + (
+            error * (speed / distance) if distance > 0.0 else 0.0)
+        demand = self._velocity_loop((c * wanted[0] + s * wanted[1],
+                                      -s * wanted[0] + c * wanted[1], 0.0),
+                                     body, water, dt, float(cfg['vessel.velocity_time_constant']))
+        demand[2] = self._heading_loop(sim, heading, body[2], dt, held_heading)
         return demand
 
     def _braking(self) -> float:
@@ -733,5 +760,9 @@ def vessel_for(config, hull) -> Optional[Vessel]:
         entries = text
     actuators = parse_actuators(entries, box)
     if not actuators and mode == 'auto':
+        logging.getLogger(__name__).info(
+            "control.mode 'auto': ship.mesh '%s' has no actuators (vessel.actuators), so the "
+            "ship runs in 'force' mode, the thesis' PID force at the centre of mass.",
+            config['ship.mesh'])
         return None
     return Vessel(config, hull, actuators)
