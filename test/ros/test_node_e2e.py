@@ -61,9 +61,13 @@ def test_console_script_over_dds(rig, node_process):
     process, client = node_process, rig.client
     latest = {}
 
+    lift = [0.0]                    # the largest |wrench force z| received
+
     def keep(name):
         def callback(msg):
             latest[name] = msg
+            if name == 'wrench':
+                lift[0] = max(lift[0], abs(msg.wrench.force.z))
         return callback
     for msg_type, topic in ((PoseStamped, 'pose'), (Twist, 'twist'), (Odometry, 'odom'),
                             (WrenchStamped, 'wrench'), (Image, 'wave_height')):
@@ -92,7 +96,9 @@ def test_console_script_over_dds(rig, node_process):
     assert len(grid.data) == 64 * 64 * 4 and (info.width, info.height) == (64, 64)
     assert info.resolution == pytest.approx(400.0 / 64)
     assert all(math.isfinite(v) for v in (pose.pose.position.x, pose.pose.position.z))
-    assert abs(latest['wrench'].wrench.force.z) > 0.0
+    # the hydrostatic lift (not the latest message: the light torus, released half submerged,
+    # jumps clear of the water now and then, and a dry hull has no wrench)
+    assert rig.spin_until(lambda: lift[0] > 0.0, 60.0)
     assert rig.spin_until(lambda: seconds(latest['clock'].clock) > 0.2, 240.0)
 
     # --- a refused parameter, then an accepted one --------------------------------------
