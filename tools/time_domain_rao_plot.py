@@ -31,6 +31,11 @@ def main(out: str) -> None:
     periods_run = [getattr(t, 'values', (t,))[0] for t in comparison.PERIODS]
     points = [(t, *comparison.time_domain_rao(model, t)) for t in periods_run]
     points = np.array(points)
+    print('period s   heave time domain / Capytaine (m/m)   pitch time domain / Capytaine (rad/m)')
+    for t, heave, pitch in points:
+        reference = comparison.capytaine_rao(dataset, 2.0 * math.pi / t)
+        print(f'{t:7.2f}   {heave:.4f} / {reference[0]:.4f} ({heave / reference[0] - 1:+.1%})'
+              f'   {pitch:.4f} / {reference[1]:.4f} ({pitch / reference[1] - 1:+.1%})')
     figure, axes = plt.subplots(1, 2, figsize=(9.0, 3.6))
     for axis, column, label in ((axes[0], 0, 'heave (m/m)'), (axes[1], 1, 'pitch (rad/m)')):
         axis.plot(periods, curve[:, column], color='0.3', label='Capytaine (frequency domain)')
