@@ -36,6 +36,10 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- the builtin hulls' shipped seakeeping databases (hydrodynamics.model linear): xarray
+       datasets in NetCDF files; h5netcdf comes from pip (`pip install h5netcdf`). -->
+  <exec_depend>python3-xarray</exec_depend>
+  <exec_depend>python3-h5py</exec_depend>
   <!-- ship-sim export / render (optional at run time): usd-core, pygltflib and imageio-ffmpeg
        come from pip (`pip install usd-core pygltflib imageio-ffmpeg`). -->
   <exec_depend>python3-imageio</exec_depend>

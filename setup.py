@@ -47,13 +47,18 @@ setup(
         'tqdm>=4.60',
         'rosbags>=0.10',
         'pymap3d>=3.0',  # the simulated GNSS: world ENU -> WGS-84 geodetic (enu2geodetic)
+        # the builtin hulls' shipped hydrodynamic databases (hydrodynamics.model linear):
+        # Capytaine's xarray datasets in NetCDF files, read without Capytaine
+        'xarray>=2023.1',
+        'h5netcdf>=1.3',
+        'h5py>=3.8',
     ],
     extras_require={
         'ros': ros_wheels,
         'export': ['usd-core>=24.0', 'imageio>=2.30', 'imageio-ffmpeg>=0.4', 'pygltflib>=1.16'],
         'viewer': ['rerun-sdk>=0.46'],   # ship-sim run --rerun, rerun_path: .rrd recordings
-        # ship-sim seakeeping: Capytaine's BEM solver, its NetCDF datasets (h5netcdf + h5py)
-        'seakeeping': ['capytaine>=3.0', 'h5netcdf>=1.3', 'h5py>=3.8'],
+        # ship-sim seakeeping --prepare: Capytaine's BEM solver
+        'seakeeping': ['capytaine>=3.0'],
         'test': [
             'pytest>=7.0',
             'pytest-timeout>=2.1',

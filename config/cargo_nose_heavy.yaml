@@ -6,3 +6,5 @@
       weights: nose_heavy             # painted per-vertex weights (thesis 2.21-2.23)
     control:
       mode: force                     # the thesis experiment: PID force at the COM, no actuators
+    hydrodynamics:
+      model: thesis                   # the thesis experiment: rho g (eta - z), no radiation

@@ -14,3 +14,5 @@
       linear: 0.0                     # 1/s
     control:
       mode: force                     # the thesis experiment: PID force at the COM, no actuators
+    hydrodynamics:
+      model: thesis                   # the thesis experiment: rho g (eta - z), no radiation

@@ -17,3 +17,5 @@
       trajectory_positions: [-200.0, 0.0, 3.0, 200.0, 0.0, 3.0]  # m, x y z per keyframe
     control:
       mode: force                     # the thesis experiment: PID force at the COM, no actuators
+    hydrodynamics:
+      model: thesis                   # the thesis experiment: rho g (eta - z), no radiation

@@ -25,17 +25,27 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 def pytest_configure(config):
     config.addinivalue_line(
-        'markers', "force_model: the test is of the thesis' free-floating ship (control.mode "
-        'force: the PID force at the centre of mass, no actuators, resistance or wind), so '
-        'control.mode defaults to force in it; an explicit control.mode still wins')
+        'markers', "thesis_model: the test is of the thesis' free-floating ship, so the "
+        "defaults in it are config/thesis_model.yaml's control.mode force (the PID force at the "
+        'centre of mass: no actuators, resistance or wind) and hydrodynamics.model thesis (the '
+        'pressure rho g (eta - z): no radiation); an explicit value still wins')
+
+
+#: The settings of config/thesis_model.yaml that make the thesis' ship a free-floating body of
+#: the thesis' model (its other lines pin numerics the tests choose themselves).
+THESIS_SHIP = ('control.mode', 'hydrodynamics.model')
 
 
 @pytest.fixture(autouse=True)
-def _force_model(request, monkeypatch):
-    """``@pytest.mark.force_model``: ``control.mode`` defaults to ``force`` (in this process)."""
-    if request.node.get_closest_marker('force_model') is not None:
+def _thesis_model(request, monkeypatch):
+    """``@pytest.mark.thesis_model``: :data:`THESIS_SHIP` default to config/thesis_model.yaml's
+    values (in this process)."""
+    if request.node.get_closest_marker('thesis_model') is not None:
         from ship_sim.config import table
-        monkeypatch.setitem(table.DEFAULTS, 'control.mode', 'force')
+        from ship_sim.config.params_file import read_params_file
+        pinned = read_params_file(str(HERE.parent / 'config' / 'thesis_model.yaml'))
+        for name in THESIS_SHIP:
+            monkeypatch.setitem(table.DEFAULTS, name, pinned[name])
 
 
 def pytest_collection_modifyitems(config, items):

@@ -1,16 +1,15 @@
 """Accuracy benchmark: position error after 10 s against a converged run, and its cost.
 
-``ship-sim bench --suite accuracy`` runs ``builtin:torus`` (default force method,
-``control.mode`` force with the PID off: hydrostatics and gravity alone) for 10 s
-at 20 fps from a disturbed start (0.1 m above its calm-water equilibrium, rolled 0.1 rad and
-pitched 0.05 rad, so it heaves, rolls and pitches) on flat water and on the mild sea (Ochi
-H_s 0.54 m), with each solver (``leapfrog``, ``composition4``, ``composition6``) over a range
-of sub-steps and both ocean precisions.  Printed per run: the distance of the centre of mass
-after 10 s from the converged reference of that sea (``composition6`` at
-:data:`REFERENCE_SUBSTEPS` sub-steps, float64 ocean), the largest rotation between the two
-orientations, force evaluations per frame and the CPU time per frame (one core, each run with
-an ocean of its own, so the ocean's cost is in it).  A user picks sub-steps from this table by
-the accuracy needed instead of by habit.  Nothing is asserted.
+``ship-sim bench --suite accuracy`` runs ``builtin:torus`` (default force method, ``control.mode``
+force, ``hydrodynamics.model`` thesis, the PID off: hydrostatics and gravity alone) for 10 s at 20
+fps from a disturbed start (0.1 m above its calm-water equilibrium, rolled 0.1 rad and pitched 0.05
+rad, so it heaves, rolls and pitches) on flat water and on the mild sea (Ochi H_s 0.54 m), with
+each solver (``leapfrog``, ``composition4``, ``composition6``) over a range of sub-steps and both
+ocean precisions.  Printed per run: the distance of the centre of mass after 10 s from the
+converged reference of that sea (``composition6`` at :data:`REFERENCE_SUBSTEPS` sub-steps, float64
+ocean), the largest rotation between the two orientations, force evaluations per frame and the CPU
+time per frame (one core, each run with an ocean of its own, so the ocean's cost is in it).  A user
+picks sub-steps from this table by the accuracy needed instead of by habit.  Nothing is asserted.
 """
 from __future__ import annotations
 
@@ -37,7 +36,8 @@ SUBSTEPS = {'leapfrog': (25, 50, 100, 250, 500), 'composition4': (10, 25, 50, 10
 QUICK_SUBSTEPS = {'leapfrog': (50, 250), 'composition4': (25, 100), 'composition6': (10, 50)}
 PRECISIONS = ('float32', 'float64')
 START = {'ship.mesh': MESH, 'solver.frame_rate': 20.0, 'ship.start_at_equilibrium': False,
-         'control.mode': 'force', 'pid.enabled': False, 'pid.heading.enabled': False}
+         'control.mode': 'force', 'hydrodynamics.model': 'thesis', 'pid.enabled': False,
+         'pid.heading.enabled': False}
 
 
 def _start(config: Config) -> dict:

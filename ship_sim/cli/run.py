@@ -74,6 +74,8 @@ def run(args: argparse.Namespace, config: Config) -> int:
         print(f"ship-sim run: note: overwriting {', '.join(existing)} in '{out_dir}'.",
               file=sys.stderr)
     sim = Simulation(config)
+    if sim.hydrodynamics_note and not args.quiet:   # linear -> thesis, and why (one line)
+        print(f'ship-sim run: note: {sim.hydrodynamics_note}', file=sys.stderr)
     driver = manoeuvre_driver(sim)   # manoeuvre.kind: the IMO turning circle or zig-zag
     opened = []
     try:

@@ -145,9 +145,10 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
 
     # --- linear seakeeping in the time domain (issue 13; ship_sim/seakeeping/timedomain.py) ----
     _p('hydrodynamics.model', STRING, 'thesis',
-       "'thesis': the pressure rho g (eta - z) alone (thesis 2.19); 'linear': Cummins' "
-       'radiation, added mass and linear wave excitation on the still-water hydrostatics, '
-       "where a seakeeping database exists (else 'thesis', saying why).",
+       "'thesis': the pressure rho g (eta - z) alone (thesis 2.19; config/thesis_model.yaml "
+       "pins it); 'linear': Cummins' radiation, added mass and linear wave excitation on the "
+       'still-water hydrostatics, where a seakeeping database exists (every builtin hull; '
+       "else 'thesis', saying why); not yet the default (docs/seakeeping.md, 'Limits').",
        choices=('thesis', 'linear'), read_only=True),
     _p('hydrodynamics.froude_krylov', STRING, 'linear',
        "Needs hydrodynamics.model 'linear' (no effect otherwise, saying so): 'linear': the "

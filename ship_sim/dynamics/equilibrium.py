@@ -69,7 +69,8 @@ def _calm_config(config: Config, density, gravity, sea_level, force_method) -> C
         'ocean.spectrum': 'flat', 'ocean.significant_wave_height': 0.0,
         'density': density, 'gravity': gravity, 'ocean.sea_level': sea_level,
         'hydrostatics.method': force_method, 'ship.start_at_equilibrium': False,
-        'control.mode': 'force'})      # the free hull: no thrust, resistance or wind
+        'control.mode': 'force',       # the free hull: no thrust, resistance or wind,
+        'hydrodynamics.model': 'thesis'})   # and no radiation memory left to settle
 
 
 def _simulated(method, config, hull, density, gravity, sea_level, force_method,

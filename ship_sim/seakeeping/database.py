@@ -356,10 +356,10 @@ def _open(path: Path):
         import xarray as xr
     except ImportError:
         raise CapytaineMissing(f"reading the seakeeping database '{path}' needs xarray and "
-                               'h5netcdf (pip install ship_sim[seakeeping]).') from None
+                               'h5netcdf (pip install xarray h5netcdf).') from None
 
     try:
-        with xr.open_dataset(path) as handle:
+        with xr.open_dataset(path, engine='h5netcdf') as handle:  # xarray's own: no plugin loaded
             dataset = handle.load()
     except (OSError, ValueError, RuntimeError, KeyError) as error:
         raise DatabaseError(f"database file '{path}' is not a readable NetCDF dataset "

@@ -32,7 +32,8 @@ def test_run_writes_the_csv_contract(tmp_path):
                   '--set', 'ship.initial_position=[1.0, -2.0, 0.25]',
                   '--set', 'ship.initial_orientation=[0.0, 0.0, 0.4]',
                   '--set', 'ship.initial_velocity=[0.5, 0.0, 0.0]',
-                  '--set', 'control.mode=force')      # the free-floating ship: nothing along x
+                  '--set', 'control.mode=force',      # the free-floating ship: nothing along x
+                  '--set', 'hydrodynamics.model=thesis')   # (no surge added mass or damping)
     assert result.returncode == 0, result.stderr
     assert result.stdout == '' and result.stderr == ''          # --quiet
     with open(out / 'trajectory.csv', newline='') as stream:

@@ -16,7 +16,7 @@ from ship_sim.geometry.rotation import yaw_from_quaternion
 from ship_sim.hull.loading import load_hull
 
 # Every test here is of the thesis' PID force at the centre of mass (control.mode force).
-pytestmark = pytest.mark.force_model
+pytestmark = pytest.mark.thesis_model
 
 CALM = {'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
         'solver.frame_rate': 10.0, 'solver.substeps': 4}

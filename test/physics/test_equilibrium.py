@@ -266,6 +266,7 @@ def test_method2_damping_matches_direct_solve(mesh, force_method):
     assert rep.yaw == pytest.approx(0.4, abs=0.05)
 
 
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_free_roll_and_heave_periods_match_the_report():
     """The simulated box (clipped force) rolls at T4 = 2 pi k_xx / sqrt(g GM_T)."""
     from scipy.spatial.transform import Rotation
@@ -288,7 +289,7 @@ def test_free_roll_and_heave_periods_match_the_report():
     assert period == pytest.approx(rep.roll_period, rel=3e-4)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 @pytest.mark.parametrize('mesh, force_method', [('builtin:torus', 'centroid'),
                                                 ('builtin:box', 'centroid'),
                                                 ('builtin:torus', 'clipped'),
@@ -304,6 +305,7 @@ def test_start_at_equilibrium_stays_at_rest(mesh, force_method):
     assert np.linalg.norm(state.angular_velocity) < 1e-9
 
 
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 @pytest.mark.parametrize('mesh, tolerance', [('builtin:torus', 1e-3), ('builtin:cargo', 3e-3)])
 def test_small_free_heave_has_the_report_heave_period(mesh, tolerance):
     """Not wall-sided hulls, 2 mm bob (clipped): T3 = 2 pi sqrt(M / (rho g A_wp)).

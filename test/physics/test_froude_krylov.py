@@ -19,6 +19,7 @@ Truths, none of them ship_sim's own output:
   part only, within 10 % (as the linear model's own RAO test).
 """
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -340,3 +341,24 @@ def test_box_raos_with_nonlinear_froude_krylov_match_capytaine(capytaine_box, pe
         print(f'T {period} s {("heave", "pitch")[column - 1]}: {measured:.4g} vs Capytaine '
               f'{truth:.4g} ({100 * (measured / truth - 1):+.1f} %)')
         assert measured == pytest.approx(truth, rel=0.10)
+
+
+def test_a_light_shallow_hull_riding_waves_higher_than_its_draft_stays_in_the_water():
+    """docs/seakeeping.md, "Limits": the builtin torus (500 kg, draft 0.17 m) of config/torus.yaml
+    on config/sea_mild.yaml (H_s 0.54 m).  Linear FK on the still-water restoring launches it (dry
+    by the still-water integral on a crest, pushed up by rho g A_wp eta): the scenario is one
+    where the choice matters.  Nonlinear FK keeps it in the water, as the thesis' model does."""
+    config = pathlib.Path(__file__).resolve().parents[2] / 'config'
+    highest = {}
+    for fk in ('linear', 'nonlinear'):
+        sim = Simulation(Config.load(
+            [str(config / 'torus.yaml'), str(config / 'sea_mild.yaml')],
+            ['ocean.grid_size=64', 'solver.substeps=20', 'control.mode=force',
+             'pid.enabled=false', 'hydrodynamics.model=linear',
+             f'hydrodynamics.froude_krylov={fk}']))
+        assert sim.hydrodynamics_note == ''
+        highest[fk] = max(sim.step(1).position[2] for _ in range(100))     # 5 s
+    # the centre of mass floats 0.33 m above the sea at rest; the tube's bottom is 0.5 m below it
+    assert highest['linear'] > 2.0                 # measured 4.3 m, still rising
+    assert highest['nonlinear'] < 1.0              # measured 0.58 m (thesis' model: 0.63 m):
+    #                                                the bottom no higher than this sea's crests

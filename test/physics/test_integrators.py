@@ -20,8 +20,9 @@ from ship_sim.dynamics.simulation import Simulation
 from ship_sim.errors import ParameterError
 from ship_sim.hull.loading import load_hull
 
-# Convergence orders of the free-floating hull (control.mode force: no per-frame actuator hold).
-pytestmark = pytest.mark.force_model
+# Convergence orders of the thesis' free-floating hull (control.mode force: no per-frame actuator
+# hold; hydrodynamics.model thesis: no radiation states, whose Strang splitting is 2nd order).
+pytestmark = pytest.mark.thesis_model
 
 FRAME_RATE = 5.0      # Hz: frames of 0.2 s
 FRAMES = 20           # 4 s, about two heave periods
@@ -30,7 +31,8 @@ AMPLITUDE = 0.3       # m, initial heave offset (draft 1 m, freeboard 1 m)
 HEAVE = Config({'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
                 'solver.frame_rate': FRAME_RATE, 'solver.rotation': 'thesis',
                 'ship.initial_position': [0.0, 0.0, AMPLITUDE],
-                'control.mode': 'force'})   # built at import: the force_model mark comes later
+                'control.mode': 'force',    # built at import: the thesis_model mark comes later
+                'hydrodynamics.model': 'thesis'})
 
 PID_Z = {'pid.enabled': True, 'pid.mass_normalized': True, 'pid.kp': [0.0, 0.0, 2.0],
          'pid.ki': [0.0, 0.0, 1.0], 'pid.kd': [0.0, 0.0, 0.8]}

@@ -159,7 +159,7 @@ def test_quaternion_exponential_matches_scipy_rotvec():
         np.testing.assert_allclose(rotation.rotation_matrix(q), expected, atol=1e-14)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 @pytest.mark.parametrize('rotation', ['thesis', 'momentum'])
 def test_rotation_stays_orthonormal_over_1e5_steps(rotation):
     """A free spin about a principal axis, 10^5 solver steps: R orthonormal, angle = w t."""

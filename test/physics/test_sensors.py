@@ -69,7 +69,7 @@ def test_at_rest_on_calm_water_the_imu_reads_plus_g_up_and_no_rate():
     assert samples[0].angular_velocity_covariance[8] == pytest.approx(gyro_sigma ** 2)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_at_rest_without_noise_the_specific_force_is_g_exactly():
     _, readings = _run(dict(QUIET, **{'ship.start_at_equilibrium': True,
                                       'imu.enabled': True}), 40)
@@ -86,7 +86,7 @@ def _spinning(mount_point, extra=None):
     return _run(values, 40)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_a_torque_free_spin_reads_its_rate_and_free_fall_cancels_gravity():
     sim, _ = _spinning([0.0, 0.0, 0.0])
     sim, readings = _spinning(list(sim.hull.center_of_mass))
@@ -98,7 +98,7 @@ def test_a_torque_free_spin_reads_its_rate_and_free_fall_cancels_gravity():
         assert np.allclose(sample.linear_acceleration, 0.0, atol=1e-6)   # at the COM
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_the_lever_arm_reads_the_centripetal_acceleration_toward_the_axis():
     sim, _ = _spinning([0.0, 0.0, 0.0])
     arm = np.array([3.0, -1.5, 0.4])                 # body axes, from the centre of mass

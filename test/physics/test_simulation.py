@@ -49,7 +49,7 @@ def test_state_contract(box):
     assert np.linalg.norm(state.orientation) == pytest.approx(1.0, abs=1e-15)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_archimedes_box_rests_at_its_draft(box):
     """Mass = half the box's volume of water: at z = 0 the force balances M g exactly."""
     sim = Simulation(Config(CALM), hull=box)
@@ -60,6 +60,7 @@ def test_archimedes_box_rests_at_its_draft(box):
     assert np.abs(state.angular_velocity).max() < 1e-12
 
 
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_undamped_heave_keeps_its_amplitude(box):
     """20 periods of free heave: the oscillator's amplitude sqrt(z^2 + (v/w0)^2) stays 0.3 m."""
     sim = Simulation(Config({**CALM, 'ship.initial_position': [0.0, 0.0, 0.3]}), hull=box)
@@ -86,7 +87,7 @@ def _kinetic(sim: Simulation) -> float:
     return 0.5 * float(state.angular_velocity @ state.angular_momentum)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_momentum_mode_invariants_and_dzhanibekov_flip():
     sim = _free('momentum')
     l0 = sim.state.angular_momentum.copy()
@@ -102,7 +103,7 @@ def test_momentum_mode_invariants_and_dzhanibekov_flip():
     assert min(alignment) < -0.95                               # then the y axis flips over
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_thesis_mode_has_no_gyroscopic_flip():
     """2.5 without -w x (I w): omega stays constant in free flight, so nothing flips."""
     sim = _free('thesis')
@@ -151,7 +152,7 @@ def _run(sim, frames):
                      for s in (sim.step(1) for _ in range(frames))])
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 @pytest.mark.parametrize('keyframes', [False, True])
 def test_clear_targets_is_reset_and_restore_keeping_the_motion(keyframes):
     """clear_targets() gives exactly what snapshot(); reset(); restore(snapshot) gives."""
@@ -203,7 +204,7 @@ def test_wave_height_grid_is_the_ocean_grid():
                                sim.ocean.height_grid(1.234) + 0.5, atol=1e-12)
 
 
-@pytest.mark.force_model    # the thesis' free-floating ship (test/conftest.py)
+@pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_start_at_equilibrium_rests(box):
     config = Config({**CALM, 'ship.mesh': 'builtin:torus', 'ship.start_at_equilibrium': True,
                      'ship.initial_position': [2.0, -1.0, 5.0]})

@@ -18,7 +18,7 @@ from ship_sim.ros.benchmarks.soak import (equilibrium_energy, mechanical_energy,
 
 SIM_ONLY = {key: value for key, value in SOAK.items()
             if key.startswith(('ship.', 'ocean.', 'solver.', 'hydrostatics.', 'damping.',
-                               'pid.', 'control.'))}
+                               'pid.', 'control.', 'hydrodynamics.'))}
 
 
 def test_long_undamped_run_stays_orthonormal_with_bounded_energy_and_flat_heap():

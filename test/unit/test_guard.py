@@ -26,9 +26,10 @@ from ship_sim.errors import InstabilityError
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CHEAP = {'ocean.grid_size': 64, 'solver.substeps': 20}
 # A 1 kg torus, 2 leapfrog steps per frame: the hydrostatics blow up after a few frames (the
-# free-floating hull, control.mode force: its 240 N of thrusters and the wind would sooner).
+# thesis' free-floating hull, control.mode force: its 240 N of thrusters and the wind would
+# sooner; hydrodynamics.model thesis: a 1 kg torus has no seakeeping database anyway).
 BLOW_UP = {'ocean.grid_size': 64, 'ship.mass': 1.0, 'solver.substeps': 2,
-           'solver.method': 'leapfrog', 'control.mode': 'force'}
+           'solver.method': 'leapfrog', 'control.mode': 'force', 'hydrodynamics.model': 'thesis'}
 G = 9.8
 
 

@@ -67,7 +67,8 @@ def test_layout_refuses_duplicate_and_empty_fields():
 
 def test_simulation_packs_arrays_of_the_layout_sizes():
     sim = Simulation(Config({'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat',
-                             'ocean.grid_size': 4}))
+                             'ocean.grid_size': 4,
+                             'hydrodynamics.model': 'thesis'}))   # linear appends its block
     inputs = sim.kernel_inputs()
     assert inputs['state'].shape == (layout.STATE_SIZE,)
     assert inputs['params'].shape == (layout.PARAM_SIZE,)

@@ -32,7 +32,8 @@ from ship_sim.ros.benchmarks.soak import allocate_domain
 THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'composition4',
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
           'real_time_factor': 1.0, 'status_period': 1.0,
-          'control.mode': 'force'}             # the thesis' model: no actuators
+          'control.mode': 'force',             # the thesis' model: no actuators,
+          'hydrodynamics.model': 'thesis'}     # no radiation
 COUNTS = {'builtin:torus': (1, 2, 4, 8, 12, 16, 20, 24, 32),
           'builtin:cargo': (1, 2, 3, 4, 5, 6, 8)}
 HOLDS = 0.95

@@ -32,7 +32,8 @@ THESIS = {
     'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
     'real_time_factor': 1.0, 'publish_rate': 0.0, 'wave_height_rate': 2.0, 'hull_rate': 1.0,
     'status_period': 0.0, 'ship.mass': 0.0, 'ship.start_at_equilibrium': True,
-    'control.mode': 'force',                 # the thesis' model: the PID force, no actuators
+    'control.mode': 'force',                 # the thesis' model: the PID force, no actuators,
+    'hydrodynamics.model': 'thesis',         # no radiation
 }
 
 

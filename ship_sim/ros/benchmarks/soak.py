@@ -54,6 +54,7 @@ SOAK = {'ship.mesh': 'builtin:torus', 'ocean.spectrum': 'flat',
         'ocean.significant_wave_height': 0.0, 'hydrostatics.method': 'clipped',
         'solver.method': 'composition4', 'solver.substeps': 10, 'damping.angular': 0.0,
         'damping.linear': 0.0, 'pid.enabled': False, 'control.mode': 'force',
+        'hydrodynamics.model': 'thesis',
         'ship.initial_position': [0.0, 0.0, 0.0],
         'ship.initial_orientation': [0.2, 0.1, 0.0], 'real_time_factor': 0.0,
         'publish_rate': 0.0, 'wave_height_rate': 0.0, 'hull_rate': 0.0, 'status_period': 0.0}
