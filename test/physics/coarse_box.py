@@ -1,4 +1,4 @@
-"""The coarse-box Capytaine set-up shared by test_cummins_decay.py and test_time_domain_rao.py.
+"""The coarse-box Capytaine set-up shared by test_cummins_decay.py and test_froude_krylov.py.
 
 The builtin box (10 x 4 x 2 m, draft 1 m) as a coarse panel mesh with a lid against irregular
 frequencies, ship_sim's own mass, centre of mass and inertia, and the stiffness of its

@@ -16,10 +16,9 @@ import pathlib
 
 import numpy as np
 import pytest
+from regular_waves import head_sea, pitch_angle, steady_heave_and_pitch  # test/physics/
 
 from ship_sim import Config, Simulation
-from ship_sim.ocean import dispersion
-from ship_sim.ocean.surface import OceanSurface
 from ship_sim.seakeeping import database, frequency
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -40,24 +39,6 @@ def cargo():
     return config, db
 
 
-def head_sea(config, period):
-    """One wave of AMPLITUDE travelling to -x, one wavelength per patch."""
-    omega = 2.0 * math.pi / period
-    g = config['gravity']
-    k = float(dispersion.wavenumber(omega, 0.0, g))
-    n = 16
-    ocean = OceanSurface(Config({'ocean.spectrum': 'flat', 'ocean.grid_size': n,
-                                 'ocean.patch_size': 2.0 * math.pi / k, 'gravity': g}))
-    h0 = np.zeros((n, n), complex)
-    h0[0, n - 1] = AMPLITUDE / 2.0          # kx = -k: the travelling mode a cos(-k x - w t)
-    return ocean.with_amplitudes(h0)
-
-
-def _pitch(q):
-    x, y, z, w = q
-    return math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-
-
 def _roll(q):
     x, y, z, w = q
     return math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
@@ -65,25 +46,12 @@ def _roll(q):
 
 def steady_amplitudes(config, period):
     """Heave (m/m) and pitch (rad/m) amplitudes over the last three periods."""
-    sim = Simulation(config, ocean=head_sea(config, period))
+    ocean, _, _ = head_sea(period, AMPLITUDE, gravity=config['gravity'])
+    sim = Simulation(config, ocean=ocean)
     assert sim.hydrodynamics_note == ''
     ramp = 2.0 * period
     sim.hydrodynamics.excitation.ramp_time = ramp
-    duration = ramp + 60.0 + 3.0 * period
-    rows = []
-    for _ in range(int(duration * sim.frame_rate)):
-        state = sim.step()
-        rows.append((state.time, state.position[2], _pitch(state.orientation)))
-    rows = np.array(rows)
-    last = rows[rows[:, 0] >= duration - 3.0 * period]
-    omega = 2.0 * math.pi / period
-    basis = np.stack([np.ones(len(last)), np.cos(omega * last[:, 0]),
-                      np.sin(omega * last[:, 0])], axis=1)
-    out = []
-    for column in (1, 2):
-        coef, *_ = np.linalg.lstsq(basis, last[:, column], rcond=None)
-        out.append(math.hypot(coef[1], coef[2]) / AMPLITUDE)
-    return out
+    return steady_heave_and_pitch(sim, period, AMPLITUDE, ramp + 60.0)
 
 
 @pytest.mark.parametrize('period', PERIODS)
@@ -112,7 +80,7 @@ def test_free_roll_decay_has_the_natural_roll_period(cargo):
     sim = Simulation(calm.replace({
         'ship.start_at_equilibrium': False,
         'ship.initial_position': [0.0, 0.0, float(rest.position[2])],
-        'ship.initial_orientation': [math.radians(3.0), _pitch(rest.orientation), 0.0]}))
+        'ship.initial_orientation': [math.radians(3.0), pitch_angle(rest.orientation), 0.0]}))
     assert sim.hydrodynamics_note == ''
     expected = frequency.natural_periods(db)['roll']
     times, roll = [], []

@@ -23,11 +23,12 @@ import pathlib
 
 import numpy as np
 import pytest
+from regular_waves import capytaine_rao, head_sea, steady_heave_and_pitch  # test/physics/
 
 from ship_sim import Config, Simulation
 from ship_sim.dynamics import kernel, layout
 from ship_sim.dynamics.kernel import froude_krylov
-from ship_sim.ocean import dispersion, pressure
+from ship_sim.ocean import pressure
 from ship_sim.ocean.surface import OceanSurface
 from ship_sim.seakeeping import timedomain
 
@@ -36,18 +37,6 @@ RHO = 1020.0
 BOX = {'ship.mesh': 'builtin:box', 'density': RHO, 'gravity': G, 'solver.substeps': 4,
        'hydrostatics.method': 'clipped', 'solver.frame_rate': 20.0,
        'hydrodynamics.model': 'linear'}
-
-
-def head_sea(period, amplitude, n=32, depth=0.0):
-    """One regular wave of ``amplitude`` travelling to -x, one wavelength per patch."""
-    omega = 2.0 * math.pi / period
-    k = float(dispersion.wavenumber(omega, depth, G))
-    ocean = OceanSurface(Config({'ocean.spectrum': 'flat', 'ocean.grid_size': n,
-                                 'ocean.patch_size': 2.0 * math.pi / k, 'gravity': G,
-                                 'ocean.depth': depth}))
-    h0 = np.zeros((n, n), complex)
-    h0[0, n - 1] = amplitude / 2.0          # kx = -k: a cos(-k x - w t)
-    return ocean.with_amplitudes(h0), k, omega
 
 
 def load_at(sim, t):
@@ -203,7 +192,7 @@ def test_box_first_harmonic_is_the_linear_froude_krylov_force(period):
     the 32 cells per wavelength of the bilinear sampling ((k dx)^2 / 8 = 0.5 %) and the pressure
     taken linear across the 0.5 m triangles ((k dx)^2 / 24, 1 % at T 2 s)."""
     amplitude = 0.01
-    ocean, k, omega = head_sea(period, amplitude)
+    ocean, k, omega = head_sea(period, amplitude, n=32)
     sim = Simulation(Config({**BOX, 'hydrodynamics.froude_krylov': 'nonlinear'}),
                      ocean=ocean, hydrodynamics=_model())
     assert sim.hydrodynamics_note == ''
@@ -259,7 +248,7 @@ def test_a_model_without_diffraction_falls_back_to_thesis_saying_why():
 
 
 def test_the_excitation_is_the_diffraction_part_alone():
-    ocean, _, _ = head_sea(3.0, 0.1)
+    ocean, _, _ = head_sea(3.0, 0.1, n=32)
     model = _model()
     sim = Simulation(Config({**BOX, 'hydrodynamics.froude_krylov': 'nonlinear'}), ocean=ocean,
                      hydrodynamics=model)
@@ -286,30 +275,6 @@ def capytaine_box():
     return dataset, timedomain.LinearModel.from_dataset(dataset)
 
 
-def _capytaine_rao(dataset, omega):
-    """|xi| / a of heave (m/m) and pitch (rad/m): [-w^2 (M + A) - i w B + C] xi = X."""
-    dofs = ('influenced_dof', 'radiating_dof')
-    w = dataset['omega'].values
-    finite = np.isfinite(w)
-    added = dataset['added_mass'].transpose('omega', *dofs).values[finite]
-    damping = dataset['radiation_damping'].transpose('omega', *dofs).values[finite]
-    exc = dataset['excitation_force'].transpose('omega', 'wave_direction', 'influenced_dof')
-    exc_w = exc['omega'].values
-    exc = exc.values[np.isfinite(exc_w), 0, :]
-    exc_w = exc_w[np.isfinite(exc_w)]
-
-    def at(table, i, j):
-        return np.interp(omega, w[finite], table[:, i, j])
-
-    a = np.array([[at(added, i, j) for j in range(6)] for i in range(6)])
-    b = np.array([[at(damping, i, j) for j in range(6)] for i in range(6)])
-    x = np.array([np.interp(omega, exc_w, exc[:, i].real)
-                  + 1j * np.interp(omega, exc_w, exc[:, i].imag) for i in range(6)])
-    xi = np.linalg.solve(-omega ** 2 * (dataset['inertia_matrix'].values + a) - 1j * omega * b
-                         + dataset['hydrostatic_stiffness'].values, x)
-    return abs(xi[2]), abs(xi[4])
-
-
 @pytest.mark.parametrize('period', RAO_PERIODS)
 def test_box_raos_with_nonlinear_froude_krylov_match_capytaine(capytaine_box, period):
     """Heave and pitch RAOs in a regular head wave of 5 cm within 10 % of Capytaine's (the
@@ -323,24 +288,11 @@ def test_box_raos_with_nonlinear_froude_krylov_match_capytaine(capytaine_box, pe
                      ocean=ocean, hydrodynamics=model)
     assert sim.hydrodynamics_note == '' and sim._pressure is not None
     sim.hydrodynamics.excitation.ramp_time = ramp
-    duration = ramp + 45.0 + 3.0 * period
-    rows = []
-    for _ in range(int(duration * 20.0)):
-        state = sim.step()
-        x, y, z, w = state.orientation
-        rows.append((state.time, state.position[2],
-                     math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))))
-    rows = np.array(rows)
-    last = rows[rows[:, 0] >= duration - 3.0 * period]
-    basis = np.stack([np.ones(len(last)), np.cos(omega * last[:, 0]),
-                      np.sin(omega * last[:, 0])], axis=1)
-    expected = _capytaine_rao(dataset, omega)
-    for column, truth in zip((1, 2), expected):
-        coef, *_ = np.linalg.lstsq(basis, last[:, column], rcond=None)
-        measured = math.hypot(coef[1], coef[2]) / RAO_AMPLITUDE
-        print(f'T {period} s {("heave", "pitch")[column - 1]}: {measured:.4g} vs Capytaine '
-              f'{truth:.4g} ({100 * (measured / truth - 1):+.1f} %)')
-        assert measured == pytest.approx(truth, rel=0.10)
+    measured = steady_heave_and_pitch(sim, period, RAO_AMPLITUDE, ramp + 45.0)
+    for mode, value, truth in zip(('heave', 'pitch'), measured, capytaine_rao(dataset, omega)):
+        print(f'T {period} s {mode}: {value:.4g} vs Capytaine {truth:.4g} '
+              f'({100 * (value / truth - 1):+.1f} %)')
+        assert value == pytest.approx(truth, rel=0.10)
 
 
 def test_a_light_shallow_hull_riding_waves_higher_than_its_draft_stays_in_the_water():

@@ -7,9 +7,9 @@ linear``, the same dataset fitted to a state-space radiation model) runs the box
 regular wave travelling to -x (a single mode of the FFT ocean, holding one wavelength per
 patch), and the steady heave and pitch amplitudes per metre of wave amplitude are read by a
 least-squares fit at the wave frequency over the last periods.  They must lie within 10 % of
-Capytaine's wherever its RAO exceeds 10 % of its peak (the peak over 0.5x-3x), from 0.5x to
-3x the heave natural period, and the heave RAO tends to 1 in long waves.  Which periods are
-exempt (below 10 % of the peak) is decided from Capytaine's RAO here, per mode.
+Capytaine's at every run period from 0.5x to 3x the heave natural period -- also where its RAO
+is below 10 % of its peak (the peak over 0.5x-3x), which the issue exempts -- and the heave
+RAO tends to 1 in long waves.
 
 The short waves need their own solve, not the decay test's (test/physics/coarse_box.py: a
 lid 1 cm below the waterline on a parallelepiped mesh, solved to 3.6 rad/s; above 3.8 rad/s its
@@ -24,11 +24,11 @@ import math
 
 import numpy as np
 import pytest
+from regular_waves import capytaine_rao, head_sea, steady_heave_and_pitch  # test/physics/
 
 from ship_sim import Config, Simulation
 from ship_sim.hull.builtin import box_mesh
 from ship_sim.ocean import dispersion
-from ship_sim.ocean.surface import OceanSurface
 from ship_sim.seakeeping import database, timedomain
 
 RHO = 1020.0
@@ -77,68 +77,16 @@ def test_the_solve_resolves_the_shortest_wave_run():
     assert 2.0 * math.pi / shortest < OMEGAS[-1]
 
 
-def capytaine_rao(dataset, omega):
-    """|xi| / a of heave (m/m) and pitch (rad/m) at ``omega`` by Capytaine's coefficients."""
-    dofs = ('influenced_dof', 'radiating_dof')
-    table = dataset['omega'].values
-    finite = np.isfinite(table)
-    w = table[finite]
-    added = dataset['added_mass'].transpose('omega', *dofs).values[finite]
-    damping = dataset['radiation_damping'].transpose('omega', *dofs).values[finite]
-    exc = dataset['excitation_force'].transpose('omega', 'wave_direction', 'influenced_dof')
-    exc_w = exc['omega'].values
-    exc = exc.values[np.isfinite(exc_w), 0, :]
-    exc_w = exc_w[np.isfinite(exc_w)]
-    mass = dataset['inertia_matrix'].values
-    stiffness = dataset['hydrostatic_stiffness'].values
-    a = np.array([[np.interp(omega, w, added[:, i, j]) for j in range(6)] for i in range(6)])
-    b = np.array([[np.interp(omega, w, damping[:, i, j]) for j in range(6)] for i in range(6)])
-    x = np.array([np.interp(omega, exc_w, exc[:, i].real)
-                  + 1j * np.interp(omega, exc_w, exc[:, i].imag) for i in range(6)])
-    xi = np.linalg.solve(-omega ** 2 * (mass + a) - 1j * omega * b + stiffness, x)
-    return abs(xi[2]), abs(xi[4])
-
-
-def regular_head_sea(period):
-    """An ocean of one wave of AMPLITUDE travelling to -x, one wavelength per patch."""
-    omega = 2.0 * math.pi / period
-    k = float(dispersion.wavenumber(omega, 0.0, G))
-    n = 16
-    ocean = OceanSurface(Config({'ocean.spectrum': 'flat', 'ocean.grid_size': n,
-                                 'ocean.patch_size': 2.0 * math.pi / k, 'gravity': G}))
-    h0 = np.zeros((n, n), complex)
-    h0[0, n - 1] = AMPLITUDE / 2.0          # kx = -k: the travelling mode a cos(-k x - w t)
-    ocean = ocean.with_amplitudes(h0)
-    assert ocean.omega[0, n - 1] == pytest.approx(omega, rel=1e-9)
-    return ocean
-
-
 def time_domain_rao(model, period):
     """Steady heave (m/m) and pitch (rad/m) amplitudes in the regular head sea."""
-    ocean = regular_head_sea(period)
+    ocean, _, _ = head_sea(period, AMPLITUDE, gravity=G)
     sim = Simulation(Config({**BOX, 'hydrodynamics.model': 'linear'}), ocean=ocean,
                      hydrodynamics=model)
     assert sim.hydrodynamics_note == ''
     ramp = 2.0 * period               # the regular wave's ramp-in: no surge drift from a jump
     sim.hydrodynamics.excitation.ramp_time = ramp
-    duration = ramp + 45.0 + 3.0 * period     # pitch's transient (zeta 0.055) dies out
-    frames = int(duration * 20.0)
-    rows = []
-    for _ in range(frames):
-        state = sim.step()
-        x, y, z, w = state.orientation
-        pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-        rows.append((state.time, state.position[2], pitch))
-    rows = np.array(rows)
-    last = rows[rows[:, 0] >= duration - 3.0 * period]
-    omega = 2.0 * math.pi / period
-    basis = np.stack([np.ones(len(last)), np.cos(omega * last[:, 0]),
-                      np.sin(omega * last[:, 0])], axis=1)
-    out = []
-    for column in (1, 2):
-        coef, *_ = np.linalg.lstsq(basis, last[:, column], rcond=None)
-        out.append(math.hypot(coef[1], coef[2]) / AMPLITUDE)
-    return out
+    # pitch's transient (zeta 0.055) dies out within 45 s
+    return steady_heave_and_pitch(sim, period, AMPLITUDE, ramp + 45.0)
 
 
 @pytest.fixture(scope='module')
@@ -164,11 +112,11 @@ def test_heave_and_pitch_raos_match_capytaine(box, peaks, period, mode):
     dataset, model = box
     column = ('heave', 'pitch').index(mode)
     expected = capytaine_rao(dataset, 2.0 * math.pi / period)[column]
-    if not expected > 0.1 * peaks[column]:
-        pytest.skip(f'{mode} RAO {expected:.3g} at {period} s is below 10 % of its peak '
-                    f'{peaks[column]:.3g} by Capytaine (exempt by the wording of the issue)')
     measured = _run(model, period)[column]
-    assert measured == pytest.approx(expected, rel=0.10)
+    # 10 % of Capytaine's own RAO even where it is below 10 % of its peak (stricter than the
+    # issue, which exempts those; measured within 2.8 % everywhere, docs/seakeeping.md)
+    below = '' if expected > 0.1 * peaks[column] else ' (below 10 % of its peak)'
+    assert measured == pytest.approx(expected, rel=0.10), f'{mode} at {period} s{below}'
 
 
 def test_heave_rao_tends_to_one_in_long_waves(box):
