@@ -4,10 +4,11 @@ Prints the hull quantities at the calm-water draft (wetted area, waterline lengt
 profile, above-water areas), the surge resistance (ITTC-57 with the form factor, or the user
 curve) at a few speeds, the cross-flow drag coefficients, the linear hull derivatives (Clarke
 et al. 1983, or the ``vessel.derivative_*`` overrides), the wind areas and coefficients, the
-actuators with their limits (and open-water lines), and the speed at which the forward thrust
+actuators with their limits (and open-water lines), the speed at which the forward thrust
 of the fixed thrusters along the bow (at that speed, on their open-water lines) equals the
-resistance.  ``--json`` prints one object (SI units).  No simulation
-is built (nothing is compiled).
+resistance, and the viscous roll damping in use (``hydrodynamics.roll_damping*``) beside what
+Ikeda's method gives from the hull form.  ``--json`` prints one object (SI units).  No
+simulation is built (nothing is compiled).
 """
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ from scipy.optimize import brentq
 
 from ship_sim.config import Config
 from ship_sim.dynamics import layout
-from ship_sim.errors import ParameterError
+from ship_sim.errors import ParameterError, ShipSimError
 from ship_sim.hull.builtin import builtin_actuators
 from ship_sim.hull.loading import load_hull
 from ship_sim.vessel.actuators import parse_actuators
@@ -61,6 +62,11 @@ def report(config: Config, speeds_knots) -> dict:
     if ahead > 0.0 and vessel.surge_resistance(100.0) > ahead_at(100.0):
         full_speed = brentq(lambda v: vessel.surge_resistance(v) - ahead_at(v), 0.0, 100.0)
     lateral_area = float(np.sum(geo.strip_draft) * geo.strip_width)
+    try:                       # what Ikeda's method gives from this hull form (an estimate)
+        ikeda = vessel.roll_damping(config.replace({'hydrodynamics.roll_damping_method':
+                                                    'ikeda'}))
+    except ShipSimError as error:
+        ikeda = {'error': str(error)}
     return {
         'hull': hull.name, 'mass': float(hull.total_mass),
         'draft': geo.draft, 'wetted_area': c['wetted_area'],
@@ -91,6 +97,8 @@ def report(config: Config, speeds_knots) -> dict:
         'forward_thrust': ahead,
         'forward_thrust_at_full_speed': ahead_at(full_speed) if full_speed else None,
         'full_thrust_speed': full_speed,
+        # -(b1 + b2 |p|) p under hydrodynamics.model thesis (linear: its radiation block's)
+        'roll_damping': vessel.roll_damping(), 'roll_damping_ikeda': ikeda,
     }
 
 
@@ -128,6 +136,18 @@ def _table(r: dict) -> str:
             limit += (f", K_T = {a['open_water'][0]:g} (1 - J/{a['open_water'][1]:g}), "
                       f"w {a['wake_fraction']:g}")
         rows.append((f"actuator {a['name']}", f"{a['type']}, {limit}", ''))
+    roll, ikeda = r['roll_damping'], r['roll_damping_ikeda']
+    rows.append(('roll damping b1, b2', f"{roll['linear']:.5g}, {roll['quadratic']:.5g} "
+                 f"({roll['method']}, zeta {roll['damping_ratio']:.3g})",
+                 'N m s, N m s^2'))
+    if 'error' in ikeda:
+        rows.append(('  by Ikeda from the hull', ikeda['error'], ''))
+    else:
+        outside = ikeda['ikeda']['outside_validity']
+        rows.append(('  by Ikeda from the hull', f"{ikeda['linear']:.5g}, "
+                     f"{ikeda['quadratic']:.5g} (zeta {ikeda['damping_ratio']:.3g} at 10 deg"
+                     + (f"; outside: {', '.join(outside)})" if outside else ')'),
+                     'N m s, N m s^2'))
     if r['full_thrust_speed'] is not None:
         rows.append(('full ahead thrust -> speed', f"{r['forward_thrust']:.6g} N at rest, "
                      f"{r['forward_thrust_at_full_speed']:.6g} N at "

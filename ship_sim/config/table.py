@@ -156,18 +156,22 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'with its depth decay integrated over the instantaneous wetted surface, the excitation '
        'then the diffraction part alone.', choices=('linear', 'nonlinear'), read_only=True),
     _p('hydrodynamics.roll_damping', DOUBLE, 0.0,
-       "With 'linear': viscous roll damping added as a fraction of critical at the roll "
-       'natural frequency (potential flow gives only 0.003-0.03).', '',
+       'Viscous roll damping as a fraction of critical at the roll natural frequency: with '
+       "'linear' in its radiation block (critical with the added mass; potential flow gives "
+       "only 0.003-0.03), with 'thesis' on a ship with actuators in the vessel's loads "
+       '(critical 2 sqrt(C44 I44)).', '',
        minimum=0.0, maximum=2.0, read_only=True),
     _p('hydrodynamics.roll_damping_quadratic', DOUBLE, 0.0,
-       "With 'linear': quadratic viscous roll damping, the moment -b2 abs(p) p (p the roll rate).",
+       'Quadratic viscous roll damping, the moment -b2 abs(p) p (p the roll rate); where '
+       'hydrodynamics.roll_damping applies.',
        'N m s^2/rad^2', minimum=0.0, maximum=1.0e15, read_only=True),
 
     # --- viscous roll damping from the hull form (issue 13; ship_sim/seakeeping/ikeda.py) -----
     _p('hydrodynamics.roll_damping_method', STRING, 'given',
-       "With 'linear': 'given': hydrodynamics.roll_damping and roll_damping_quadratic; "
-       "'ikeda': Ikeda's friction, lift and eddy parts from the hull form (Kawahara, Maekawa "
-       '& Ikeda 2009), replacing the given ones.', choices=('given', 'ikeda'), read_only=True),
+       "'given': hydrodynamics.roll_damping and roll_damping_quadratic; 'ikeda': Ikeda's "
+       'friction, lift and eddy parts from the hull form (Kawahara, Maekawa & Ikeda 2009), '
+       'replacing the given ones (ship-sim manoeuvring prints both).',
+       choices=('given', 'ikeda'), read_only=True),
     _p('hydrodynamics.ikeda_speed', DOUBLE, 0.0,
        "With roll_damping_method 'ikeda': the forward speed of its friction and lift parts.",
        'm/s', minimum=0.0, maximum=100.0, read_only=True),

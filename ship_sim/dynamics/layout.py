@@ -234,6 +234,8 @@ PARAMS = Layout('params', 'P_', (
     Field('hull_linear_on', 1, '1 = linear hull derivatives on (vessel.linear_derivatives)'),
     Field('hull_linear', 4, '1/2 rho (L^2 Y_v, L^3 Y_r, L^3 N_v, L^4 N_r) primed, midship'),
     Field('hull_arm', 1, 'model x of midship relative to the COM, m'),
+    Field('roll_damping', 2, 'viscous roll damping b1 (N m s/rad), b2 (N m s^2/rad^2) about the '
+          'model x axis (hydrodynamics.model thesis; the linear model has its own)'),
     # hydrodynamics.froude_krylov nonlinear (ship_sim/dynamics/kernel/froude_krylov.py)
     Field('wave_depth', 1, 'water depth h of the stretched incident pressure, m (0 = deep)'),
 ))
@@ -285,6 +287,7 @@ P_WIND_ARM = PARAMS.offset('wind_arm')
 P_HULL_LINEAR_ON = PARAMS.offset('hull_linear_on')
 P_HULL_LINEAR = PARAMS.offset('hull_linear')
 P_HULL_ARM = PARAMS.offset('hull_arm')
+P_ROLL_DAMPING = PARAMS.offset('roll_damping')
 P_WAVE_DEPTH = PARAMS.offset('wave_depth')
 VESSEL_STRIPS = PARAMS.field('strip_x').size
 VESSEL_CURVE_POINTS = PARAMS.field('curve_speed').size

@@ -228,7 +228,8 @@ class Simulation:
             for name in ('kp', 'ki', 'kd'):
                 p[PARAMS.span(name)] = 0.0
             p[layout.P_HEADING_KP] = p[layout.P_HEADING_KI] = p[layout.P_HEADING_KD] = 0.0
-            self.vessel.pack(cfg, p, self._axes)
+            # viscous roll damping here only when the linear model does not apply its own
+            self.vessel.pack(cfg, p, self._axes, roll_damping=self._hydro is None)
         if hasattr(self, '_params'):
             p[layout.P_GRID_T0] = self._params[layout.P_GRID_T0]
             p[layout.P_GRID_T1] = self._params[layout.P_GRID_T1]

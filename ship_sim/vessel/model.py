@@ -42,7 +42,7 @@ import numpy as np
 
 from ship_sim.dynamics import layout
 from ship_sim.dynamics.control import control_settings, trajectory_target
-from ship_sim.errors import ShipSimError
+from ship_sim.errors import ParameterError, ShipSimError
 from ship_sim.vessel import allocation as alloc
 from ship_sim.vessel.actuators import Actuator, parse_actuators
 from ship_sim.vessel.environment import current_velocity, wind_velocity
@@ -178,8 +178,66 @@ class Vessel:
                 self._wind_arm = (0.0, 0.0)
         return self._wind_arm
 
-    def pack(self, config, params: np.ndarray, model_axes: np.ndarray) -> None:
-        """Write the kernel's vessel parameters (:mod:`ship_sim.dynamics.kernel.vessel`)."""
+    def roll_damping(self, config=None) -> dict:
+        """Viscous roll damping -(b1 + b2 |p|) p of the hull without added mass (the
+        hydrodynamics.model thesis; the linear model has its own, with added mass).
+
+        ``hydrodynamics.roll_damping_method`` given: b1 = 2 zeta sqrt(C44 I44) for zeta =
+        ``hydrodynamics.roll_damping``, b2 = ``hydrodynamics.roll_damping_quadratic``; ikeda:
+        Ikeda's friction + lift (b1) and eddy (b2) parts from the hull form at the calm-water
+        equilibrium (:mod:`ship_sim.seakeeping.ikeda`), at w_n = sqrt(C44 / I44).  C44 = rho g
+        V GM_T of the calm-water equilibrium, I44 the rigid roll inertia about the COM.  Both 0
+        (the default: zeta 0, b2 0, given) needs no equilibrium.
+        """
+        cfg = self.config if config is None else config
+        method = cfg['hydrodynamics.roll_damping_method']
+        zeta = float(cfg['hydrodynamics.roll_damping'])
+        quadratic = float(cfg['hydrodynamics.roll_damping_quadratic'])
+        out = {'method': method, 'linear': 0.0, 'quadratic': 0.0, 'damping_ratio': 0.0}
+        if method == 'given' and zeta == 0.0 and quadratic == 0.0:
+            return out
+        key = (method, zeta, quadratic, float(cfg['hydrodynamics.ikeda_speed']),
+               float(cfg['density']), float(cfg['gravity']))
+        cached = getattr(self, '_roll_damping', None)
+        if cached is not None and cached[0] == key:
+            return dict(cached[1])
+        from ship_sim.hull.equilibrium import solve_equilibrium
+        eq = solve_equilibrium(cfg, self.hull, force_method='clipped', position=(0.0, 0.0),
+                               yaw=0.0)
+        stiffness = (float(cfg['density']) * float(cfg['gravity']) * eq.displaced_volume
+                     * eq.gm_transverse)
+        inertia = float(np.asarray(self.hull.inertia)[0, 0])
+        if not stiffness > 0.0:
+            raise ParameterError('viscous roll damping needs a positive roll stiffness; '
+                                 f"GM_T of ship.mesh '{cfg['ship.mesh']}' is "
+                                 f'{eq.gm_transverse:.3g} m.')
+        critical = 2.0 * math.sqrt(stiffness * inertia)
+        omega = math.sqrt(stiffness / inertia)
+        out.update(roll_stiffness=stiffness, roll_inertia=inertia, omega=omega,
+                   critical=critical)
+        if method == 'ikeda':
+            from scipy.spatial.transform import Rotation
+
+            from ship_sim.seakeeping import ikeda
+            rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
+            form = ikeda.hull_form(self.hull.vertices, self.hull.faces,
+                                   self.hull.center_of_mass, rotation, float(eq.position[2]),
+                                   float(cfg['ocean.sea_level']))
+            parts = ikeda.roll_damping(form, omega, float(cfg['density']),
+                                       float(cfg['vessel.kinematic_viscosity']),
+                                       float(cfg['hydrodynamics.ikeda_speed']))
+            out.update(linear=parts.linear, quadratic=parts.eddy_quadratic,
+                       damping_ratio=(parts.linear + parts.eddy_equivalent) / critical,
+                       ikeda=parts.as_dict(critical))
+        else:
+            out.update(linear=zeta * critical, quadratic=quadratic, damping_ratio=zeta)
+        self._roll_damping = (key, dict(out))
+        return out
+
+    def pack(self, config, params: np.ndarray, model_axes: np.ndarray,
+             roll_damping: bool = True) -> None:
+        """Write the kernel's vessel parameters (:mod:`ship_sim.dynamics.kernel.vessel`);
+        ``roll_damping`` False leaves the viscous roll damping to the linear model."""
         self.config = config
         c = self.coefficients(config)
         self._coef = c
@@ -209,6 +267,8 @@ class Vessel:
         params[layout.P_HULL_LINEAR_ON] = 1.0 if c['linear_derivatives'] else 0.0
         params[layout.PARAMS.span('hull_linear')] = c['derivatives_dimensional']
         params[layout.P_HULL_ARM] = c['midship_x']
+        roll = self.roll_damping(config) if roll_damping else {'linear': 0.0, 'quadratic': 0.0}
+        params[layout.PARAMS.span('roll_damping')] = (roll['linear'], roll['quadratic'])
         self._write_wrench(params)
 
     # --- the hydrodynamic model in numpy (feed-forward, reports, tests) ------------------------

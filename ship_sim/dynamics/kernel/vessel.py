@@ -16,6 +16,10 @@ world by the state's rotation):
   midship, v_m = v + x_m r, Y = |u| (1/2 rho L^2 Y'_v v_m + 1/2 rho L^3 Y'_r r),
   N = |u| (1/2 rho L^3 N'_v v_m + 1/2 rho L^4 N'_r r) + x_m Y about the COM, at half the
   draft (:mod:`ship_sim.vessel.resistance`);
+- viscous roll damping -(b1 + b2 |p|) p about the model x axis, p the roll rate, under
+  ``hydrodynamics.model: thesis`` (the linear model applies its own,
+  :mod:`ship_sim.dynamics.kernel.radiation`), b1 and b2 from :meth:`ship_sim.vessel.model.
+  Vessel.roll_damping`;
 - wind on the above-water areas, on the air velocity relative to the ship
   (:mod:`ship_sim.vessel.environment`).
 
@@ -30,7 +34,8 @@ from numba import njit
 from ship_sim.dynamics.kernel.rigid import world_inverse_inertia_apply
 from ship_sim.dynamics.layout import (M_ROTATION, P_CURRENT, P_CURVE_COUNT, P_CURVE_FORCE,
                                       P_CURVE_SPEED, P_HULL_ARM, P_HULL_LINEAR,
-                                      P_HULL_LINEAR_ON, P_MODEL_AXES, P_STRIP_COEF, P_STRIP_X,
+                                      P_HULL_LINEAR_ON, P_MODEL_AXES, P_ROLL_DAMPING,
+                                      P_STRIP_COEF, P_STRIP_X,
                                       P_STRIP_Z, P_SURGE_COEF, P_SURGE_LENGTH_NU, P_SURGE_Z,
                                       P_THRUST_FORCE, P_THRUST_TORQUE, P_WIND, P_WIND_ARM,
                                       P_WIND_COEF, ROTATION_THESIS, S_MOMENTUM, S_OMEGA, S_VEL,
@@ -101,7 +106,7 @@ def vessel_load(state, params, modes, rot):
                                                  state[S_MOMENTUM + 1],
                                                  state[S_MOMENTUM + 2])
     ox, oy, oz = rotate_back(rot, wx, wy, wz)
-    _, _, r = _to_model(params, ox, oy, oz)
+    p, _, r = _to_model(params, ox, oy, oz)
     # actuators (held for the frame)
     fx = params[P_THRUST_FORCE]
     fy = params[P_THRUST_FORCE + 1]
@@ -132,6 +137,11 @@ def vessel_load(state, params, modes, rot):
         fy += y_lin
         mz += n_lin
         mx -= params[P_SURGE_Z] * y_lin
+    # viscous roll damping -(b1 + b2 |p|) p (Ikeda 1978; zero when the linear model has its own)
+    b1 = params[P_ROLL_DAMPING]
+    b2 = params[P_ROLL_DAMPING + 1]
+    if b1 != 0.0 or b2 != 0.0:
+        mx -= (b1 + b2 * abs(p)) * p
     # wind on the above-water areas: air velocity relative to the ship, model frame
     ax, ay, az = rotate_back(rot, params[P_WIND] - state[S_VEL],
                              params[P_WIND + 1] - state[S_VEL + 1], 0.0 - state[S_VEL + 2])
