@@ -219,25 +219,39 @@ def roll_damping(form: HullForm, omega: float, density: float, viscosity: float,
         roll_amplitude=roll_amplitude, outside=outside)
 
 
-def report(config, db, natural_roll_period: float, hull=None) -> dict:
-    """Ikeda's parts for ``ship-sim seakeeping --json``: at the database's coupled roll period,
-    with the damping ratio (b1 + 8/(3 pi) b2 w phi_a) / (2 sqrt(C44 (I44 + A44(w)))) at
-    10 degrees, and the hull form they were computed from."""
+def calm_water_form(config, hull):
+    """(hull form, equilibrium report): ``hull`` at its calm-water equilibrium (clipped
+    forces, at the origin, yaw 0), the form measured there."""
     from scipy.spatial.transform import Rotation
 
     from ship_sim.hull.equilibrium import solve_equilibrium
-    from ship_sim.hull.loading import load_hull
-    from ship_sim.seakeeping import frequency
 
-    hull = load_hull(config) if hull is None else hull
     eq = solve_equilibrium(config, hull, force_method='clipped', position=(0.0, 0.0), yaw=0.0)
     rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
     form = hull_form(hull.vertices, hull.faces, hull.center_of_mass, rotation,
                      float(eq.position[2]), float(config['ocean.sea_level']))
+    return form, eq
+
+
+def configured_damping(config, form: HullForm, omega: float) -> IkedaDamping:
+    """Ikeda's parts of ``form`` at roll frequency ``omega`` with the configured density,
+    viscosity and ``hydrodynamics.ikeda_speed``."""
+    return roll_damping(form, omega, float(config['density']),
+                        float(config['vessel.kinematic_viscosity']),
+                        float(config['hydrodynamics.ikeda_speed']))
+
+
+def report(config, db, natural_roll_period: float, hull=None) -> dict:
+    """Ikeda's parts for ``ship-sim seakeeping --json``: at the database's coupled roll period,
+    with the damping ratio (b1 + 8/(3 pi) b2 w phi_a) / (2 sqrt(C44 (I44 + A44(w)))) at
+    10 degrees, and the hull form they were computed from."""
+    from ship_sim.hull.loading import load_hull
+    from ship_sim.seakeeping import frequency
+
+    hull = load_hull(config) if hull is None else hull
+    form, _ = calm_water_form(config, hull)
     omega = 2.0 * math.pi / natural_roll_period
-    damping = roll_damping(form, omega, float(config['density']),
-                           float(config['vessel.kinematic_viscosity']),
-                           float(config['hydrodynamics.ikeda_speed']))
+    damping = configured_damping(config, form, omega)
     added, _ = frequency.coefficients(db, omega)
     critical = 2.0 * math.sqrt(max(db.stiffness[3, 3], 0.0) * (db.inertia[3, 3] + added[3, 3]))
     out = damping.as_dict(critical)

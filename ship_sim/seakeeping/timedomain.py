@@ -392,22 +392,14 @@ def ikeda_damping(config, hull, model: LinearModel, roll_inertia: float):
     """Ikeda's viscous roll damping (:mod:`ship_sim.seakeeping.ikeda`) of ``hull`` at its
     calm-water equilibrium, at the roll natural frequency with added mass (w_n of
     :meth:`LinearModel.natural_frequency`) and speed ``hydrodynamics.ikeda_speed``."""
-    from scipy.spatial.transform import Rotation
-
-    from ship_sim.hull.equilibrium import solve_equilibrium
     from ship_sim.seakeeping import ikeda
 
-    eq = solve_equilibrium(config, hull, force_method='clipped', position=(0.0, 0.0), yaw=0.0)
-    rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
-    form = ikeda.hull_form(hull.vertices, hull.faces, hull.center_of_mass, rotation,
-                           float(eq.position[2]), float(config['ocean.sea_level']))
+    form, _ = ikeda.calm_water_form(config, hull)
     omega = model.natural_frequency(3, roll_inertia)
     if not omega > 0.0:
         raise ShipSimError('Ikeda roll damping needs a positive roll stiffness C44 in the '
                            'seakeeping database.')
-    return ikeda.roll_damping(form, omega, float(config['density']),
-                              float(config['vessel.kinematic_viscosity']),
-                              float(config['hydrodynamics.ikeda_speed']))
+    return ikeda.configured_damping(config, form, omega)
 
 
 def six_by_six(transform: np.ndarray) -> np.ndarray:

@@ -201,9 +201,8 @@ class Vessel:
         cached = getattr(self, '_roll_damping', None)
         if cached is not None and cached[0] == key:
             return dict(cached[1])
-        from ship_sim.hull.equilibrium import solve_equilibrium
-        eq = solve_equilibrium(cfg, self.hull, force_method='clipped', position=(0.0, 0.0),
-                               yaw=0.0)
+        from ship_sim.seakeeping import ikeda
+        form, eq = ikeda.calm_water_form(cfg, self.hull)
         stiffness = (float(cfg['density']) * float(cfg['gravity']) * eq.displaced_volume
                      * eq.gm_transverse)
         inertia = float(np.asarray(self.hull.inertia)[0, 0])
@@ -216,16 +215,7 @@ class Vessel:
         out.update(roll_stiffness=stiffness, roll_inertia=inertia, omega=omega,
                    critical=critical)
         if method == 'ikeda':
-            from scipy.spatial.transform import Rotation
-
-            from ship_sim.seakeeping import ikeda
-            rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
-            form = ikeda.hull_form(self.hull.vertices, self.hull.faces,
-                                   self.hull.center_of_mass, rotation, float(eq.position[2]),
-                                   float(cfg['ocean.sea_level']))
-            parts = ikeda.roll_damping(form, omega, float(cfg['density']),
-                                       float(cfg['vessel.kinematic_viscosity']),
-                                       float(cfg['hydrodynamics.ikeda_speed']))
+            parts = ikeda.configured_damping(cfg, form, omega)
             out.update(linear=parts.linear, quadratic=parts.eddy_quadratic,
                        damping_ratio=(parts.linear + parts.eddy_equivalent) / critical,
                        ikeda=parts.as_dict(critical))

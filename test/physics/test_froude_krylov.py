@@ -302,15 +302,20 @@ def test_a_light_shallow_hull_riding_waves_higher_than_its_draft_stays_in_the_wa
     where the choice matters.  Nonlinear FK keeps it in the water, as the thesis' model does."""
     config = pathlib.Path(__file__).resolve().parents[2] / 'config'
     highest = {}
-    for fk in ('linear', 'nonlinear'):
+    for name, model, fk in (('linear FK', 'linear', 'linear'),
+                            ('nonlinear FK', 'linear', 'nonlinear'),
+                            ("thesis' model", 'thesis', 'linear')):
         sim = Simulation(Config.load(
             [str(config / 'torus.yaml'), str(config / 'sea_mild.yaml')],
             ['ocean.grid_size=64', 'solver.substeps=20', 'control.mode=force',
-             'pid.enabled=false', 'hydrodynamics.model=linear',
+             'pid.enabled=false', f'hydrodynamics.model={model}',
              f'hydrodynamics.froude_krylov={fk}']))
         assert sim.hydrodynamics_note == ''
-        highest[fk] = max(sim.step(1).position[2] for _ in range(100))     # 5 s
+        highest[name] = max(sim.step(1).position[2] for _ in range(100))     # 5 s
+    # the figures of docs/seakeeping.md, "Limits" (`pytest -s` shows them)
+    print('highest centre of mass over 5 s (m): '
+          + ', '.join(f'{name} {value:.2f}' for name, value in highest.items()))
     # the centre of mass floats 0.33 m above the sea at rest; the tube's bottom is 0.5 m below it
-    assert highest['linear'] > 2.0                 # measured 4.3 m, still rising
-    assert highest['nonlinear'] < 1.0              # measured 0.58 m (thesis' model: 0.63 m):
+    assert highest['linear FK'] > 2.0              # measured 4.3 m, still rising
+    assert highest['nonlinear FK'] < 1.0           # measured 0.58 m (thesis' model: 0.63 m):
     #                                                the bottom no higher than this sea's crests

@@ -62,6 +62,9 @@ def test_given_fraction_of_critical_is_the_measured_decay():
     assert coefficients['linear'] == pytest.approx(2 * 0.05 * math.sqrt(stiffness * inertia),
                                                    rel=0.01)
     assert sim.kernel_inputs()['params'][layout.P_ROLL_DAMPING] == coefficients['linear']
+    # the figures of docs/vessel.md, "Roll" (`pytest -s` shows them)
+    print(f'box free roll, fraction of critical: {damped:.4f} with zeta 0.05, {undamped:.2g} '
+          f'without; C44 {coefficients["roll_stiffness"]:.6g} N m against {stiffness:.6g}')
     assert undamped < 0.005                # the thesis' model alone hardly damps roll
     assert damped - undamped == pytest.approx(0.05, rel=0.02)   # measured 0.0500
 

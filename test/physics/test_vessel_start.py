@@ -41,6 +41,9 @@ def test_the_default_ship_holds_its_start_pose_and_idle_it_drifts(mesh, stray, f
         held.step(MINUTE // 6)
         offsets.append(_offset(held, start))
     idle.step(2 * MINUTE)
+    # the figures of docs/vessel.md (`pytest -s` shows them)
+    print(f'{mesh}: strays up to {max(offsets):.2f} m, {offsets[-1]:.2f} m after 2 min; idle '
+          f'{_offset(idle, start):.1f} m')
     assert max(offsets) < stray and offsets[-1] < final, offsets
     assert abs(yaw_from_quaternion(held.state.orientation) - heading) < 0.05
     assert _offset(idle, start) > idle_drift                 # the wind it held against
