@@ -196,8 +196,10 @@ class Vessel:
         out = {'method': method, 'linear': 0.0, 'quadratic': 0.0, 'damping_ratio': 0.0}
         if method == 'given' and zeta == 0.0 and quadratic == 0.0:
             return out
-        key = (method, zeta, quadratic, float(cfg['hydrodynamics.ikeda_speed']),
-               float(cfg['density']), float(cfg['gravity']))
+        key = tuple(float(cfg[name]) for name in (
+            'hydrodynamics.roll_damping', 'hydrodynamics.roll_damping_quadratic',
+            'hydrodynamics.ikeda_speed', 'density', 'gravity', 'ocean.sea_level',
+            'vessel.kinematic_viscosity')) + (method,)   # all it depends on (live or not)
         cached = getattr(self, '_roll_damping', None)
         if cached is not None and cached[0] == key:
             return dict(cached[1])
