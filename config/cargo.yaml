@@ -3,7 +3,9 @@
 # and displayed with its coarse render mesh; 20 fps x 100 sub-steps of the composed solver.
 # Layer a sea and a damping variant after it (see torus.yaml); cargo_nose_heavy.yaml after
 # this file gives the §3.6 painting.  On its own (control.mode auto, the default) the ship runs
-# on its propeller, rudder and bow thruster and holds station until it gets a target; the
+# on its propeller, rudder and bow thruster and holds station until it gets a target, with
+# linear seakeeping (hydrodynamics.model linear: added mass, radiation, diffraction) from its
+# shipped database and Ikeda's roll damping; the
 # thesis presets (damping_*.yaml, pid_animation.yaml, art_storm.yaml, cargo_nose_heavy.yaml)
 # pin control.mode force, the thesis' PID force at the centre of mass.
 /**:

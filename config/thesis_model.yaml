@@ -14,3 +14,4 @@
       mode: force                     # thesis 2.24: the PID force at the centre of mass
     hydrodynamics:
       model: thesis                   # thesis 2.19: pressure rho g (eta - z), no radiation
+      roll_damping_method: given      # no viscous roll damping (zeta and b2 both 0)

@@ -7,6 +7,9 @@
 #   ship-sim run --params-file config/torus.yaml --params-file config/sea_storm.yaml ...
 # On its own (control.mode auto, the default) the torus runs on its four azimuth thrusters and
 # holds station until it gets a target; the damping variants pin control.mode force (the thesis).
+# Its 0.17 m draft is below the highest crests of sea_mild.yaml and sea_storm.yaml, so the default
+# hydrodynamics.model linear falls back to the thesis' pressure model on them, saying why
+# (on sea_flat.yaml it runs linear).
 # Write floats as floats (1020.0, not 1020); the node accepts integers for doubles anyway.
 /**:
   ros__parameters:

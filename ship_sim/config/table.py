@@ -144,11 +144,12 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        choices=HYDROSTATICS_METHODS),
 
     # --- linear seakeeping in the time domain (issue 13; ship_sim/seakeeping/timedomain.py) ----
-    _p('hydrodynamics.model', STRING, 'thesis',
-       "'thesis': the pressure rho g (eta - z) alone (thesis 2.19; config/thesis_model.yaml "
-       "pins it); 'linear': Cummins' radiation, added mass and linear wave excitation on the "
-       'still-water hydrostatics, where a seakeeping database exists (every builtin hull; '
-       "else 'thesis', saying why); not yet the default (docs/seakeeping.md, 'Limits').",
+    _p('hydrodynamics.model', STRING, 'linear',
+       "'linear': Cummins' radiation, added mass and linear wave excitation on the "
+       'still-water hydrostatics, where a seakeeping database exists (every builtin hull) and '
+       "the sea's highest crest stays below the draft, else 'thesis', saying why "
+       "(docs/seakeeping.md, 'Validity'); 'thesis': the pressure rho g (eta - z) alone "
+       '(thesis 2.19; config/thesis_model.yaml and the thesis presets pin it).',
        choices=('thesis', 'linear'), read_only=True),
     _p('hydrodynamics.froude_krylov', STRING, 'linear',
        "Needs hydrodynamics.model 'linear' (no effect otherwise, saying so): 'linear': the "
@@ -159,18 +160,19 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'Viscous roll damping as a fraction of critical at the roll natural frequency: with '
        "'linear' in its radiation block (critical with the added mass; potential flow gives "
        "only 0.003-0.03), with 'thesis' on a ship with actuators in the vessel's loads "
-       '(critical 2 sqrt(C44 I44)).', '',
+       "(critical 2 sqrt(C44 I44)); 0 = Ikeda's b1 under roll_damping_method 'ikeda'.", '',
        minimum=0.0, maximum=2.0, read_only=True),
     _p('hydrodynamics.roll_damping_quadratic', DOUBLE, 0.0,
        'Quadratic viscous roll damping, the moment -b2 abs(p) p (p the roll rate); where '
-       'hydrodynamics.roll_damping applies.',
+       "hydrodynamics.roll_damping applies; 0 = Ikeda's eddy part under 'ikeda'.",
        'N m s^2/rad^2', minimum=0.0, maximum=1.0e15, read_only=True),
 
     # --- viscous roll damping from the hull form (issue 13; ship_sim/seakeeping/ikeda.py) -----
-    _p('hydrodynamics.roll_damping_method', STRING, 'given',
-       "'given': hydrodynamics.roll_damping and roll_damping_quadratic; 'ikeda': Ikeda's "
-       'friction, lift and eddy parts from the hull form (Kawahara, Maekawa & Ikeda 2009), '
-       'replacing the given ones (ship-sim manoeuvring prints both).',
+    _p('hydrodynamics.roll_damping_method', STRING, 'ikeda',
+       "'ikeda': Ikeda's friction + lift (b1) and eddy (b2) parts from the hull form at start-up "
+       '(Kawahara, Maekawa & Ikeda 2009), each replaced by roll_damping or '
+       "roll_damping_quadratic where that is non-zero; 'given': exactly those two (0 = none). "
+       'ship-sim manoeuvring prints both.',
        choices=('given', 'ikeda'), read_only=True),
     _p('hydrodynamics.ikeda_speed', DOUBLE, 0.0,
        "With roll_damping_method 'ikeda': the forward speed of its friction and lift parts.",

@@ -191,6 +191,7 @@ class HullProblem:
     length: float  # m, waterline length scale for the default band
     fields: dict
     key: str
+    draft: float = 0.0  # m, keel depth below the still water at equilibrium
 
 
 def bem_mesh(config: Config, hull) -> tuple[np.ndarray, np.ndarray]:
@@ -239,7 +240,7 @@ def hull_problem(config: Config, hull=None, mesh=None) -> HullProblem:
     length = float(np.ptp(np.asarray(hull.vertices)[:, 0]))
     return HullProblem(config['ship.mesh'], np.asarray(vertices, float),
                        np.asarray(faces, np.int64), hull, pose, rotation, rho, g, depth,
-                       length, fields, key_of(fields))
+                       length, fields, key_of(fields), float(eq.draft))
 
 
 def band(name: str) -> tuple[tuple[float, float], int]:

@@ -184,7 +184,10 @@ def eddy_coefficient(form: HullForm) -> float:
           * ((0.9717 * cb ** 2 - 1.55 * cb + 0.723) * ogd + 0.04567 * cb + 0.9408))
     e2 = (0.25 * ogd + 0.95) * ogd - 219.2 * cb ** 3 + 443.7 * cb ** 2 - 283.3 * cb + 59.6
     e3 = -15.0 * cb * bd + 46.5 * cb + 11.2 * bd - 28.6
-    return amplitude * math.exp(e1 + e2 * cm ** e3)
+    exponent = e1 + e2 * cm ** e3
+    if not exponent < 700.0:        # far outside the fit (e.g. B/d in the hundreds): no value
+        return math.nan
+    return amplitude * math.exp(exponent)
 
 
 def lift_damping(form: HullForm, density: float, speed: float) -> float:
@@ -210,7 +213,7 @@ def roll_damping(form: HullForm, omega: float, density: float, viscosity: float,
                     for name, low, high in VALIDITY
                     if not low - 1e-9 <= values[name] <= high + 1e-9)
     eddy = 0.5 * density * form.length * form.draft ** 4 * eddy_coefficient(form)
-    eddy = max(eddy, 0.0)
+    eddy = eddy if eddy > 0.0 else 0.0   # the fit's negative or undefined values: none
     return IkedaDamping(
         friction=friction_damping(form, omega, roll_amplitude, density, viscosity, speed),
         eddy_quadratic=eddy,
@@ -239,6 +242,16 @@ def configured_damping(config, form: HullForm, omega: float) -> IkedaDamping:
     return roll_damping(form, omega, float(config['density']),
                         float(config['vessel.kinematic_viscosity']),
                         float(config['hydrodynamics.ikeda_speed']))
+
+
+def with_overrides(parts: 'IkedaDamping', given_linear: float, given_quadratic: float
+                   ) -> tuple[float, float]:
+    """(b1, b2) of -(b1 + b2 |p|) p under ``roll_damping_method: ikeda``: Ikeda's parts, each
+    replaced by the user's where that one is given non-zero (``hydrodynamics.roll_damping``,
+    as its b1, and ``hydrodynamics.roll_damping_quadratic``; 0 = from the hull form)."""
+    linear = given_linear if given_linear > 0.0 else parts.linear
+    quadratic = given_quadratic if given_quadratic > 0.0 else parts.eddy_quadratic
+    return linear, quadratic
 
 
 def report(config, db, natural_roll_period: float, hull=None) -> dict:

@@ -13,9 +13,10 @@ rigid-body dofs about the centre of mass, model axes) this module builds
   the ship's current horizontal position and X at the heading relative to its yaw psi, once at
   each frame end (with its time derivative; the kernel interpolates by cubic Hermite);
 - the viscous roll damping: -(b1 + b2 |p|) p, either (``hydrodynamics.roll_damping_method:
-  given``) b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))) from a user-given fraction zeta of critical
-  and a given quadratic coefficient b2, or (``ikeda``) from the hull form by Ikeda's method
-  (:mod:`ship_sim.seakeeping.ikeda`: b1 friction + lift, b2 eddy);
+  ikeda``, the default) from the hull form by Ikeda's method (:mod:`ship_sim.seakeeping.ikeda`:
+  b1 friction + lift, b2 eddy), each part replaced by a non-zero given one, or (``given``)
+  exactly b1 = 2 zeta sqrt(C44 (I44 + A44(w_n))) from a user-given fraction zeta of critical
+  and a given quadratic coefficient b2;
 
 and packs them into the parameter block the kernel reads
 (:data:`ship_sim.dynamics.layout.HYDRO`, :mod:`ship_sim.dynamics.kernel.radiation`).
@@ -42,6 +43,8 @@ ADDED_MASS_TOLERANCE = 0.10
 #: Wave components kept from an FFT sea: the largest, holding this fraction of the energy.
 ENERGY_FRACTION = 0.999
 MAX_COMPONENTS = 4096
+#: Waves met in a run whose highest crest decides whether the linear excitation holds.
+CREST_WAVES = 1000
 
 
 class FitError(ShipSimError):
@@ -588,24 +591,36 @@ class Hydrodynamics:
         return self.model.radiation.size
 
     def ikeda(self, config, roll_inertia: float):
-        """Ikeda's viscous roll damping of this hull (:func:`ikeda_damping`), computed once."""
+        """Ikeda's viscous roll damping of this hull (:func:`ikeda_damping`), computed again
+        only when what it depends on changes (the speed, density, viscosity, sea level)."""
+        key = tuple(float(config[name]) for name in (
+            'hydrodynamics.ikeda_speed', 'density', 'vessel.kinematic_viscosity',
+            'ocean.sea_level')) + (roll_inertia,)
         found = getattr(self, '_ikeda', None)
-        speed = float(config['hydrodynamics.ikeda_speed'])
-        if found is None or found[0] != speed:
-            self._ikeda = (speed, ikeda_damping(config, self.hull, self.model, roll_inertia))
+        if found is None or found[0] != key:
+            self._ikeda = (key, ikeda_damping(config, self.hull, self.model, roll_inertia))
         return self._ikeda[1]
+
+    def roll_damping(self, config, roll_inertia: float) -> tuple[float, float]:
+        """(b1, b2) of the viscous roll damping -(b1 + b2 |p|) p: ``roll_damping_method`` ikeda
+        (the default) Ikeda's parts, each replaced by a non-zero given one; given: exactly the
+        given zeta (b1 with added mass, :func:`roll_damping_coefficient`) and b2."""
+        given_linear = roll_damping_coefficient(
+            self.model, config['hydrodynamics.roll_damping'], roll_inertia)
+        given_quadratic = float(config['hydrodynamics.roll_damping_quadratic'])
+        if config['hydrodynamics.roll_damping_method'] != 'ikeda':
+            return given_linear, given_quadratic
+        if not self.model.stiffness[3, 3] > 0.0:     # no roll frequency: nothing from the form
+            return given_linear, given_quadratic
+        from ship_sim.seakeeping import ikeda
+        return ikeda.with_overrides(self.ikeda(config, roll_inertia), given_linear,
+                                    given_quadratic)
 
     def extend_params(self, params: np.ndarray, config, axes: np.ndarray, mass: float,
                       moments: np.ndarray, kick_coef: np.ndarray) -> np.ndarray:
         """``params`` followed by the hydrodynamics block for this step and these stages."""
         model_inertia = axes @ np.diag(moments) @ axes.T          # about the COM, model axes
-        if config['hydrodynamics.roll_damping_method'] == 'ikeda':
-            damping = self.ikeda(config, float(model_inertia[0, 0]))
-            roll_linear, roll_quadratic = damping.linear, damping.eddy_quadratic
-        else:
-            roll_linear = roll_damping_coefficient(
-                self.model, config['hydrodynamics.roll_damping'], float(model_inertia[0, 0]))
-            roll_quadratic = float(config['hydrodynamics.roll_damping_quadratic'])
+        roll_linear, roll_quadratic = self.roll_damping(config, float(model_inertia[0, 0]))
         block = pack(self.model, axes, mass, moments, float(params[layout.P_STEP]),
                      kick_coef, roll_linear, roll_quadratic)
         return np.concatenate([params[:layout.PARAM_SIZE], block])
@@ -629,8 +644,34 @@ class Hydrodynamics:
             params[base + rate_start:base + rate_start + 6] = model_to_principal(axes, rate)
 
 
-def _maybe_database(config, hull):
-    """H7's database of this hull, or None and one sentence why (never solves)."""
+def highest_crest(ocean) -> float:
+    """The highest crest above the mean level expected among :data:`CREST_WAVES` waves of the
+    sea, m: sqrt(2 ln N) sigma of a narrow-banded Gaussian sea (Longuet-Higgins 1952; 0.93 H_s
+    for N = 1000), never more than the sum of its component amplitudes (a regular wave: its
+    amplitude)."""
+    amplitude = 2.0 * np.abs(np.asarray(ocean.h0, complex)).ravel()   # along +k, as F_exc
+    sigma = math.sqrt(0.5 * float(np.sum(amplitude ** 2)))
+    return min(float(amplitude.sum()), math.sqrt(2.0 * math.log(CREST_WAVES)) * sigma)
+
+
+def steep_sea_sentence(config, ocean, draft: float) -> str:
+    """Why the linear Froude-Krylov force does not apply to this hull on this sea ('' when it
+    does): its expected highest crest reaches the still-water draft, where the hull would rise
+    clear of its still-water waterline while the linear force rho g A_wp eta keeps lifting it
+    (docs/seakeeping.md, "Validity")."""
+    if config['hydrodynamics.froude_krylov'] != 'linear':
+        return ''
+    crest = highest_crest(ocean)
+    if crest < draft:
+        return ''
+    return (f"the sea's highest crest (about {crest:.2g} m) reaches the {draft:.2g} m draft of "
+            f"'{config['ship.mesh']}', where linear Froude-Krylov forces do not hold (set "
+            'hydrodynamics.froude_krylov nonlinear to use linear seakeeping on it)')
+
+
+def _maybe_database(config, hull, ocean=None):
+    """H7's database of this hull, or None and one sentence why (never solves); None too where
+    the sea is too steep for the linear excitation on this hull (:func:`steep_sea_sentence`)."""
     from ship_sim.seakeeping import database as db
     name = str(config['ship.mesh'])
     shipped = db.SHIPPED.get(name)
@@ -639,7 +680,11 @@ def _maybe_database(config, hull):
             cache.is_dir() and any(cache.glob('*.nc'))):
         return None, (f"no seakeeping database for '{name}' (run 'ship-sim seakeeping "
                       "--prepare')")
-    found, sentence = db.find(config, hull)
+    problem = db.hull_problem(config, hull)
+    steep = '' if ocean is None else steep_sea_sentence(config, ocean, problem.draft)
+    if steep:
+        return None, steep
+    found, sentence = db.find(config, hull, problem)
     return found, sentence.rstrip('.')
 
 
@@ -652,7 +697,7 @@ def for_simulation(config, hull, ocean, model: Optional[LinearModel] = None
     source = 'the given model'
     if model is None:
         try:
-            database, sentence = _maybe_database(config, hull)
+            database, sentence = _maybe_database(config, hull, ocean)
         except ShipSimError as error:
             database, sentence = None, str(error).rstrip('.')
         if database is None:

@@ -182,12 +182,14 @@ class Vessel:
         """Viscous roll damping -(b1 + b2 |p|) p of the hull without added mass (the
         hydrodynamics.model thesis; the linear model has its own, with added mass).
 
-        ``hydrodynamics.roll_damping_method`` given: b1 = 2 zeta sqrt(C44 I44) for zeta =
-        ``hydrodynamics.roll_damping``, b2 = ``hydrodynamics.roll_damping_quadratic``; ikeda:
-        Ikeda's friction + lift (b1) and eddy (b2) parts from the hull form at the calm-water
-        equilibrium (:mod:`ship_sim.seakeeping.ikeda`), at w_n = sqrt(C44 / I44).  C44 = rho g
-        V GM_T of the calm-water equilibrium, I44 the rigid roll inertia about the COM.  Both 0
-        (the default: zeta 0, b2 0, given) needs no equilibrium.
+        ``hydrodynamics.roll_damping_method`` ikeda (the default): Ikeda's friction + lift (b1)
+        and eddy (b2) parts from the hull form at the calm-water equilibrium
+        (:mod:`ship_sim.seakeeping.ikeda`), at w_n = sqrt(C44 / I44), each replaced by the given
+        one where that is non-zero; given: exactly b1 = 2 zeta sqrt(C44 I44) for zeta =
+        ``hydrodynamics.roll_damping`` and b2 = ``hydrodynamics.roll_damping_quadratic``.  C44 =
+        rho g V GM_T of the calm-water equilibrium, I44 the rigid roll inertia about the COM.
+        given with both 0 needs no equilibrium; a hull with no positive C44 gets none from
+        Ikeda (``note`` says so) and refuses a given zeta.
         """
         cfg = self.config if config is None else config
         method = cfg['hydrodynamics.roll_damping_method']
@@ -209,17 +211,28 @@ class Vessel:
                      * eq.gm_transverse)
         inertia = float(np.asarray(self.hull.inertia)[0, 0])
         if not stiffness > 0.0:
-            raise ParameterError('viscous roll damping needs a positive roll stiffness; '
-                                 f"GM_T of ship.mesh '{cfg['ship.mesh']}' is "
-                                 f'{eq.gm_transverse:.3g} m.')
+            sentence = (f"GM_T of ship.mesh '{cfg['ship.mesh']}' is {eq.gm_transverse:.3g} m")
+            if zeta > 0.0:
+                raise ParameterError('parameter hydrodynamics.roll_damping (a fraction of '
+                                     'critical) needs a positive roll stiffness; '
+                                     f'{sentence}.')
+            if method == 'ikeda':
+                out['note'] = (f'no viscous roll damping from the hull form: {sentence}, so '
+                               'it has no roll natural frequency (only '
+                               'hydrodynamics.roll_damping_quadratic applies).')
+            out['quadratic'] = quadratic
+            self._roll_damping = (key, dict(out))
+            return out
         critical = 2.0 * math.sqrt(stiffness * inertia)
         omega = math.sqrt(stiffness / inertia)
         out.update(roll_stiffness=stiffness, roll_inertia=inertia, omega=omega,
                    critical=critical)
         if method == 'ikeda':
             parts = ikeda.configured_damping(cfg, form, omega)
-            out.update(linear=parts.linear, quadratic=parts.eddy_quadratic,
-                       damping_ratio=(parts.linear + parts.eddy_equivalent) / critical,
+            linear, quadratic = ikeda.with_overrides(parts, zeta * critical, quadratic)
+            equivalent = 8.0 / (3.0 * math.pi) * quadratic * omega * parts.roll_amplitude
+            out.update(linear=linear, quadratic=quadratic,
+                       damping_ratio=(linear + equivalent) / critical,
                        ikeda=parts.as_dict(critical))
         else:
             out.update(linear=zeta * critical, quadratic=quadratic, damping_ratio=zeta)
@@ -260,6 +273,9 @@ class Vessel:
         params[layout.PARAMS.span('hull_linear')] = c['derivatives_dimensional']
         params[layout.P_HULL_ARM] = c['midship_x']
         roll = self.roll_damping(config) if roll_damping else {'linear': 0.0, 'quadratic': 0.0}
+        if roll.get('note') and getattr(self, '_roll_note', None) != roll['note']:
+            self._roll_note = roll['note']
+            logging.getLogger(__name__).warning(roll['note'])
         params[layout.PARAMS.span('roll_damping')] = (roll['linear'], roll['quadratic'])
         self._write_wrench(params)
 

@@ -27,7 +27,7 @@ AMPLITUDE = 0.5
 PERIODS = (6.0, 8.0, 11.0)
 FAST = {'solver.substeps': 10, 'control.mode': 'force', 'pid.enabled': False,
         'pid.heading.enabled': False, 'damping.linear': 0.0, 'damping.angular': 0.0,
-        'hydrodynamics.model': 'linear'}
+        'hydrodynamics.model': 'linear', 'hydrodynamics.roll_damping_method': 'given'}
 
 
 @pytest.fixture(scope='module')

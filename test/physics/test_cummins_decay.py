@@ -32,7 +32,8 @@ from ship_sim.seakeeping import timedomain
 cpt = pytest.importorskip('capytaine')
 
 BOX = {'ship.mesh': 'builtin:box', 'ocean.spectrum': 'flat', 'ocean.grid_size': 4,
-       'density': RHO, 'gravity': G, 'solver.substeps': 5, 'hydrostatics.method': 'clipped'}
+       'density': RHO, 'gravity': G, 'solver.substeps': 5, 'hydrostatics.method': 'clipped',
+       'hydrodynamics.roll_damping_method': 'given'}    # potential flow alone
 FRAME_RATE = 20.0
 
 

@@ -295,24 +295,34 @@ def test_box_raos_with_nonlinear_froude_krylov_match_capytaine(capytaine_box, pe
         assert value == pytest.approx(truth, rel=0.10)
 
 
-def test_a_light_shallow_hull_riding_waves_higher_than_its_draft_stays_in_the_water():
-    """docs/seakeeping.md, "Limits": the builtin torus (500 kg, draft 0.17 m) of config/torus.yaml
-    on config/sea_mild.yaml (H_s 0.54 m).  Linear FK on the still-water restoring launches it (dry
-    by the still-water integral on a crest, pushed up by rho g A_wp eta): the scenario is one
-    where the choice matters.  Nonlinear FK keeps it in the water, as the thesis' model does."""
+def test_a_light_shallow_hull_riding_waves_higher_than_its_draft_gets_no_linear_fk():
+    """docs/seakeeping.md, "Validity": the builtin torus (500 kg, draft 0.17 m) of
+    config/torus.yaml on config/sea_mild.yaml (H_s 0.54 m).  Linear FK on the still-water
+    restoring launches it (dry by the still-water integral on a crest, pushed up by
+    rho g A_wp eta), so the default refuses it there and runs the thesis' model, saying why;
+    forced (its database's model handed in), it flies.  Nonlinear FK keeps it in the water, as
+    the thesis' model does."""
+    from ship_sim.seakeeping import database
     config = pathlib.Path(__file__).resolve().parents[2] / 'config'
     highest = {}
     for name, model, fk in (('linear FK', 'linear', 'linear'),
                             ('nonlinear FK', 'linear', 'nonlinear'),
                             ("thesis' model", 'thesis', 'linear')):
-        sim = Simulation(Config.load(
+        cfg = Config.load(
             [str(config / 'torus.yaml'), str(config / 'sea_mild.yaml')],
             ['ocean.grid_size=64', 'solver.substeps=20', 'control.mode=force',
              'pid.enabled=false', f'hydrodynamics.model={model}',
-             f'hydrodynamics.froude_krylov={fk}']))
-        assert sim.hydrodynamics_note == ''
+             f'hydrodynamics.froude_krylov={fk}'])
+        sim = Simulation(cfg)
+        if name == 'linear FK':
+            assert sim.hydrodynamics is None
+            assert "reaches the 0.17 m draft of 'builtin:torus'" in sim.hydrodynamics_note
+            found, sentence = database.find(cfg)
+            assert found is not None, sentence
+            sim = Simulation(cfg, hydrodynamics=timedomain.model_from_database(found))
+        assert sim.hydrodynamics_note == '' and (sim.hydrodynamics is None) == (model == 'thesis')
         highest[name] = max(sim.step(1).position[2] for _ in range(100))     # 5 s
-    # the figures of docs/seakeeping.md, "Limits" (`pytest -s` shows them)
+    # the figures of docs/seakeeping.md, "Validity" (`pytest -s` shows them)
     print('highest centre of mass over 5 s (m): '
           + ', '.join(f'{name} {value:.2f}' for name, value in highest.items()))
     # the centre of mass floats 0.33 m above the sea at rest; the tube's bottom is 0.5 m below it

@@ -94,3 +94,14 @@ def test_ikeda_method_sets_the_kernels_roll_damping():
     assert expected.friction > 0.0
     assert params[layout.PARAM_SIZE + layout.H_ROLL_LINEAR] == expected.linear
     assert params[layout.PARAM_SIZE + layout.H_ROLL_QUADRATIC] == expected.eddy_quadratic
+
+
+def test_a_form_far_outside_the_fit_gets_friction_and_no_eddy_part():
+    """A 1 kg torus floats 6 mm deep (B/d 370): the eddy fit's exponent overflows there, so
+    it has no eddy part and the particulars are reported outside, never an exception."""
+    form = ikeda.HullForm(length=2.2, beam=2.2, draft=0.0059, volume=0.00098,
+                          midship_area=0.00029, og=-0.486)
+    result = ikeda.roll_damping(form, 3.0, 1020.0, NU)
+    assert result.eddy_quadratic == 0.0 and result.eddy_equivalent == 0.0
+    assert math.isfinite(result.friction) and result.friction > 0.0
+    assert any(text.startswith('B/d') for text in result.outside)
