@@ -24,7 +24,9 @@ gravity, sea level and the PID target) into a flat dict a person compares runs b
 - ``manoeuvre`` (with ``manoeuvre.kind`` turning_circle or zigzag): the IMO MSC.137(76)
   figures of :mod:`ship_sim.vessel.manoeuvres` -- advance, transfer, tactical and steady
   turning diameters (m and ship lengths), or the zig-zag's initial turning time and distance
-  and first and second overshoot angles (deg) -- with IMO's limits and ``imo_pass``.
+  and first and second overshoot angles (deg) -- with IMO's limits and ``imo_pass``;
+- ``hydrodynamics`` (``ship-sim run``, :class:`SummaryWriter`): the model that ran,
+  ``linear`` or ``thesis``, and ``note``, the sentence saying why ``linear`` fell back ('').
 """
 from __future__ import annotations
 
@@ -274,4 +276,7 @@ class SummaryWriter:
             return
         trajectory = Trajectory.from_array(np.array(self._rows))
         self.summary = summarize(trajectory, self._sim.hull, self._sim.config)
+        self.summary['hydrodynamics'] = {     # what ran, not only what was asked for
+            'model': 'thesis' if self._sim.hydrodynamics is None else 'linear',
+            'note': self._sim.hydrodynamics_note}
         write_summary(self.summary, os.path.join(self._dir, 'summary.json'))

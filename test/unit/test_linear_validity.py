@@ -53,3 +53,16 @@ def test_a_sea_higher_than_the_draft_runs_thesis_and_says_why():
 def test_nonlinear_froude_krylov_lifts_the_limit():
     sim = Simulation(Config({**SMALL_SEA, 'hydrodynamics.froude_krylov': 'nonlinear'}))
     assert sim.hydrodynamics is not None and sim.hydrodynamics_note == ''
+
+
+def test_the_run_summary_says_which_model_ran(tmp_path):
+    from ship_sim.io.summary import SummaryWriter
+    for mesh, model in (('builtin:torus', 'thesis'), ('builtin:box', 'linear')):
+        sim = Simulation(Config({**SMALL_SEA, 'ship.mesh': mesh}))
+        writer = SummaryWriter()
+        writer.open(str(tmp_path), sim)
+        for _ in range(3):
+            writer.write(sim.step(1))
+        writer.close()
+        assert writer.summary['hydrodynamics']['model'] == model
+        assert (writer.summary['hydrodynamics']['note'] == '') == (model == 'linear')
