@@ -6,6 +6,8 @@ thesis' simulated methods are in :mod:`ship_sim.dynamics.equilibrium`)::
     solve_equilibrium(config_or_hull, hull=None, *, force_method=None, density=None,
                       gravity=None, sea_level=None, position=None, yaw=None)
         -> EquilibriumReport
+    calm_water_equilibrium(config, hull) -> EquilibriumReport   (at the origin, yaw 0, clipped;
+        solved once per hull, density, gravity and sea level)
 
 ``config_or_hull`` is a :class:`~ship_sim.config.Config` (hull from ``load_hull`` unless
 ``hull`` is given; density, gravity, ``ocean.sea_level``, x, y from ``ship.initial_position``
@@ -31,6 +33,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import math
 from typing import Any, Optional
+import weakref
 
 import numpy as np
 from scipy.optimize import brentq, root
@@ -263,3 +266,21 @@ def solve_equilibrium(config_or_hull, hull=None, *, force_method: Optional[str] 
     quat = Rotation.from_euler('xyz', [roll, pitch, yaw]).as_quat()
     return hydrostatic_report(hull, [xy[0], xy[1], z], quat, density, gravity, sea_level,
                               'direct', force_method, details)
+
+
+#: calm_water_equilibrium's solves: hull -> {(density, gravity, sea level): report}.
+_CALM = weakref.WeakKeyDictionary()
+
+
+def calm_water_equilibrium(config: Config, hull) -> EquilibriumReport:
+    """``hull``'s calm-water equilibrium at the origin, yaw 0, with the exact clipped forces:
+    the pose its seakeeping database is keyed by and Ikeda's hull form is measured at.  Solved
+    once per hull (a Hull is immutable), density, gravity and ``ocean.sea_level``; the report
+    is shared, not to be changed."""
+    key = (float(config['density']), float(config['gravity']),
+           float(config['ocean.sea_level']))
+    solved = _CALM.setdefault(hull, {})
+    if key not in solved:
+        solved[key] = solve_equilibrium(config, hull, force_method='clipped',
+                                        position=(0.0, 0.0), yaw=0.0)
+    return solved[key]

@@ -225,13 +225,13 @@ def hull_problem(config: Config, hull=None, mesh=None) -> HullProblem:
     ``mesh`` (vertices, faces in the model frame) replaces :func:`bem_mesh`."""
     from scipy.spatial.transform import Rotation
 
-    from ship_sim.hull.equilibrium import solve_equilibrium
+    from ship_sim.hull.equilibrium import calm_water_equilibrium
     from ship_sim.hull.loading import load_hull
 
     hull = load_hull(config) if hull is None else hull
     rho, g = float(config['density']), float(config['gravity'])
     depth = float(config['ocean.depth'])
-    eq = solve_equilibrium(config, hull, force_method='clipped', position=(0.0, 0.0), yaw=0.0)
+    eq = calm_water_equilibrium(config, hull)
     roll, pitch, _ = eq.roll, eq.pitch, eq.yaw
     pose = (float(eq.position[2]), float(roll), float(pitch))
     rotation = Rotation.from_euler('xyz', [roll, pitch, 0.0]).as_matrix()

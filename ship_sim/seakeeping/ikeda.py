@@ -227,9 +227,9 @@ def calm_water_form(config, hull):
     forces, at the origin, yaw 0), the form measured there."""
     from scipy.spatial.transform import Rotation
 
-    from ship_sim.hull.equilibrium import solve_equilibrium
+    from ship_sim.hull.equilibrium import calm_water_equilibrium
 
-    eq = solve_equilibrium(config, hull, force_method='clipped', position=(0.0, 0.0), yaw=0.0)
+    eq = calm_water_equilibrium(config, hull)
     rotation = Rotation.from_euler('xyz', [eq.roll, eq.pitch, 0.0]).as_matrix()
     form = hull_form(hull.vertices, hull.faces, hull.center_of_mass, rotation,
                      float(eq.position[2]), float(config['ocean.sea_level']))
