@@ -10,6 +10,8 @@
       waterline: corners              # with method clipped: the surface sampled at every corner
     ocean:
       precision: float64              # exact phases and a complex128 FFT every frame
+    solver:
+      precision: float64              # float64 triangle sums
     control:
       mode: force                     # thesis 2.24: the PID force at the centre of mass
     hydrodynamics:

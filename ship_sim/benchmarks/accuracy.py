@@ -5,11 +5,13 @@ force, ``hydrodynamics.model`` thesis, the PID off: hydrostatics and gravity alo
 fps from a disturbed start (0.1 m above its calm-water equilibrium, rolled 0.1 rad and pitched 0.05
 rad, so it heaves, rolls and pitches) on flat water and on the mild sea (Ochi H_s 0.54 m), with
 each solver (``leapfrog``, ``composition4``, ``composition6``) over a range of sub-steps and both
-ocean precisions.  Printed per run: the distance of the centre of mass after 10 s from the
-converged reference of that sea (``composition6`` at :data:`REFERENCE_SUBSTEPS` sub-steps, float64
-ocean), the largest rotation between the two orientations, force evaluations per frame and the CPU
-time per frame (one core, each run with an ocean of its own, so the ocean's cost is in it).  A user
-picks sub-steps from this table by the accuracy needed instead of by habit.  Nothing is asserted.
+precisions (``float32``: ``solver.precision`` and ``ocean.precision`` float32, the defaults;
+``float64``: both float64, the thesis' arithmetic).  Printed per run: the distance of the centre of
+mass after 10 s from the converged reference of that sea (``composition6`` at
+:data:`REFERENCE_SUBSTEPS` sub-steps, both precisions float64), the largest rotation between
+the two orientations, force evaluations per frame and the CPU time per frame (one core, each run
+with an ocean of its own, so the ocean's cost is in it).  A user picks sub-steps and precision
+from this table by the accuracy needed instead of by habit.  Nothing is asserted.
 """
 from __future__ import annotations
 
@@ -72,20 +74,23 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     Simulation(base, hull=hull).step(1)                       # compile / load the cache
     print(f'{MESH}, {seconds:g} s at {base["solver.frame_rate"]:g} fps from a disturbed start, '
           f"hydrostatics {base['hydrostatics.method']}; reference: composition6 x "
-          f'{REFERENCE_SUBSTEPS} sub-steps, float64 ocean; CPU per frame on one core')
-    print(f"{'sea':<6}{'solver':<14}{'sub-steps':>10}{'ocean':>9}{'evals/frame':>12}"
+          f'{REFERENCE_SUBSTEPS} sub-steps, float64; precision: solver.precision and '
+          'ocean.precision; CPU per frame on one core')
+    print(f"{'sea':<6}{'solver':<14}{'sub-steps':>10}{'prec.':>9}{'evals/frame':>12}"
           f"{'position err m':>16}{'rotation err rad':>18}{'ms/frame':>10}")
     for sea, changes in SEAS.items():
         reference_config = base.replace({**changes, 'solver.method': 'composition6',
                                          'solver.substeps': REFERENCE_SUBSTEPS,
-                                         'ocean.precision': 'float64'})
+                                         'ocean.precision': 'float64',
+                                         'solver.precision': 'float64'})
         reference, _ = _run(reference_config, hull, frames)
         for method, counts in substeps.items():
             for count in counts:
                 for precision in PRECISIONS:
                     run_config = base.replace({**changes, 'solver.method': method,
                                                'solver.substeps': count,
-                                               'ocean.precision': precision})
+                                               'ocean.precision': precision,
+                                               'solver.precision': precision})
                     state, cpu = _run(run_config, hull, frames)
                     evaluations = count * integrators.force_evaluations_per_step(method) + 1
                     error = float(np.linalg.norm(state.position - reference.position))

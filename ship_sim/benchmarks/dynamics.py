@@ -1,7 +1,8 @@
 """Dynamics benchmark: the compiled frame step against real time and against plain numpy.
 
 At the thesis' settings (20 fps x 100 solver steps, composition4 = 5 force evaluations per
-step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
+step, the mild Ochi sea of H_s 0.54 m, centroid rule, float64 triangle sums: the reference
+path), for ``builtin:torus`` and
 ``builtin:cargo`` started at their calm-water equilibrium, measured side by side in one run:
 
 - CPU time per frame of :meth:`Simulation.step` (one core: process CPU time; the kernel and
@@ -26,9 +27,9 @@ step, the mild Ochi sea of H_s 0.54 m, centroid rule), for ``builtin:torus`` and
   whole step per frame with each, side by side in interleaved rounds, their ratio and the
   depth levels' FFTs (:func:`_froude_krylov_cost`);
 - ``solver.precision`` float32 against float64, timed alternately, for the centroid rule and
-  the level waterline: the ratio, triangle evaluations per second and the whole step's
-  real-time factor (:func:`_precision_rows`; targets torus >= 30x, cargo >= 3x, >= 4e8
-  evaluations/s, level <= 1.3 x centroid).
+  the level waterline (on the mild sea and in still water): the ratio, triangle evaluations
+  per second and the whole step's real-time factor (:func:`_precision_rows`; targets torus
+  >= 30x, cargo >= 3x, >= 4e8 evaluations/s, level <= 1.3 x centroid).
 
 Targets: torus >= 20x real time, cargo >= 1x real time, >= 30x over numpy.
 """
@@ -51,7 +52,8 @@ THESIS = {'solver.frame_rate': 20.0, 'solver.substeps': 100, 'solver.method': 'c
           'ocean.spectrum': 'ochi', 'ocean.significant_wave_height': 0.54,
           'hydrostatics.method': 'centroid', 'ship.start_at_equilibrium': True,
           'pid.enabled': False, 'pid.heading.enabled': False, 'damping.angular': 0.0,
-          'damping.linear': 0.0, 'hydrodynamics.model': 'thesis', 'control.mode': 'force'}
+          'damping.linear': 0.0, 'hydrodynamics.model': 'thesis', 'control.mode': 'force',
+          'solver.precision': 'float64'}
 #: Largest cost of radiation + excitation (hydrodynamics.model linear) per cargo frame.
 SEAKEEPING_TARGET = 0.10
 HULLS = ('builtin:torus', 'builtin:cargo')
@@ -67,7 +69,12 @@ EVALUATIONS_TARGET = 4e8
 PRECISION_ROUNDS = 3
 PRECISION_METHODS = {'centroid': {'hydrostatics.method': 'centroid'},
                      'level': {'hydrostatics.method': 'clipped',
-                               'hydrostatics.waterline': 'level'}}
+                               'hydrostatics.waterline': 'level'},
+                     # still water (a flat sea; hydrodynamics.model linear's integral): the
+                     # float32 path's certainly wet rows in closed form
+                     'still': {'hydrostatics.method': 'clipped',
+                               'hydrostatics.waterline': 'level', 'ocean.spectrum': 'flat',
+                               'ocean.significant_wave_height': 0.0}}
 
 
 class NumpyStep:
@@ -398,7 +405,8 @@ def _froude_krylov_cost(config: Config, quick: bool) -> str:
 def _precision_rows(config: Config, quick: bool) -> None:
     """Print ``solver.precision`` float32 against float64 side by side (issue 10's targets).
 
-    Per hull and force method (centroid rule, level waterline) the kernel's ms per frame at
+    Per hull and force method (centroid rule, level waterline; the level waterline in still
+    water, ``still``) the kernel's ms per frame at
     both precisions, timed alternately (best of PRECISION_ROUNDS rounds of a short chunk, so
     that both see the same machine load), their ratio, the float32 triangle evaluations per
     second and the whole step's real-time factor (float32 kernel + the ocean's grids).

@@ -198,10 +198,11 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        'omega += I^-1 tau dt (2.5).', choices=ROTATION_METHODS),
 
     # --- solver speed (issue 10: the float32 two-phase triangle sums) --------------------------
-    _p('solver.precision', STRING, 'float64',
-       "Triangle sums of the pressure load: 'float64' (the thesis); 'float32': float32 "
-       'offsets, window heights and per-block sums, two phases per block of 128 triangles '
-       "(centroid rule and the 'level' waterline; the rigid state stays float64).",
+    _p('solver.precision', STRING, 'float32',
+       "Triangle sums of the pressure load: 'float32': float32 offsets, window heights and "
+       'per-block sums, two phases per block of 128 triangles (centroid rule and the '
+       "'level' waterline; still water's fully wet rows in float64 closed form; the rigid "
+       "state stays float64); 'float64': every sum in float64 (the thesis).",
        choices=SOLVER_PRECISIONS),
 
     # --- PID controller (thesis 2.5, 3.4, 4.3) -------------------------------------------------

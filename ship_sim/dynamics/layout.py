@@ -155,6 +155,13 @@ VERTEX = Layout('vertex', 'V_', (
                              'm^4 (torque term of the level waterline)'),
     Field('level_moment_sum', 9, 'level_moment summed over this and all earlier rows, m^4'),
     Field('radius_prefix', 1, 'max radius over this and all earlier rows, m'),
+    # the still-water closed forms of the fully wet rows [0, a] (depth d = base - up . r is
+    # linear in r): sum d A n = base S_an - P_an up, sum d A (r x n) = base S_am - P_am up
+    Field('an_sum', 3, 'S_an: A n summed over this and all earlier rows, m^2'),
+    Field('an_r_sum', 9, 'P_an: (A n) r^T summed likewise, row-major, m^3'),
+    Field('am_sum', 3, 'S_am: A (r x n) summed likewise, m^3'),
+    Field('am_r_sum', 9, 'P_am: A (r x n) r^T summed likewise, row-major, m^4'),
+    Field('area_sum', 1, 'A summed likewise, m^2'),
 ))
 V_CORNER0 = VERTEX.offset('corner0')
 V_CORNER1 = VERTEX.offset('corner1')
@@ -162,6 +169,11 @@ V_CORNER2 = VERTEX.offset('corner2')
 V_LEVEL_MOMENT = VERTEX.offset('level_moment')
 V_LEVEL_MOMENT_SUM = VERTEX.offset('level_moment_sum')
 V_RADIUS_PREFIX = VERTEX.offset('radius_prefix')
+V_AN_SUM = VERTEX.offset('an_sum')
+V_AN_R_SUM = VERTEX.offset('an_r_sum')
+V_AM_SUM = VERTEX.offset('am_sum')
+V_AM_R_SUM = VERTEX.offset('am_r_sum')
+V_AREA_SUM = VERTEX.offset('area_sum')
 VERTEX_COLS = VERTEX.size
 
 # --- solver.precision float32: the triangle table as float32 rows (structure of arrays) ----

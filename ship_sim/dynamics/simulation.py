@@ -174,6 +174,15 @@ class Simulation:
         verts[:, VERTEX.span('level_moment_sum')] = np.cumsum((cross @ second).reshape(-1, 9),
                                                               axis=0)
         verts[:, layout.V_RADIUS_PREFIX] = np.maximum.accumulate(tri[:, layout.T_RADIUS])
+        an = tri[:, TRIANGLE.span('an')]
+        am = tri[:, TRIANGLE.span('am')]
+        verts[:, VERTEX.span('an_sum')] = np.cumsum(an, axis=0)
+        verts[:, VERTEX.span('an_r_sum')] = np.cumsum(
+            np.einsum('fa,fb->fab', an, r).reshape(-1, 9), axis=0)
+        verts[:, VERTEX.span('am_sum')] = np.cumsum(am, axis=0)
+        verts[:, VERTEX.span('am_r_sum')] = np.cumsum(
+            np.einsum('fa,fb->fab', am, r).reshape(-1, 9), axis=0)
+        verts[:, layout.V_AREA_SUM] = np.cumsum(area)
         self._verts = np.ascontiguousarray(verts)
         self._moments = moments
         self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)

@@ -252,9 +252,12 @@ def test_method1_refuses_a_bob_that_leaves_the_water():
                                                 ('builtin:torus', 'centroid')])
 def test_method2_damping_matches_direct_solve(mesh, force_method):
     """Thesis method 2 from a tilted, displaced start comes to rest at the direct pose."""
+    # float64 sums: the damping method comes to rest where the dynamics' load balances, and
+    # float32 rounding would move that by ~1e-8 m (the start test below)
     cfg = calm(**{'ship.mesh': mesh, 'hydrostatics.method': force_method,
                   'ship.initial_position': [1.0, 2.0, 0.15],
-                  'ship.initial_orientation': [0.05, -0.03, 0.4]})
+                  'ship.initial_orientation': [0.05, -0.03, 0.4],
+                  'solver.precision': 'float64'})
     rep = find_equilibrium(cfg, method='damping')
     direct = find_equilibrium(cfg.replace({'ship.initial_position': list(rep.position)}),
                               yaw=rep.yaw)
@@ -294,15 +297,22 @@ def test_free_roll_and_heave_periods_match_the_report():
                                                 ('builtin:box', 'centroid'),
                                                 ('builtin:torus', 'clipped'),
                                                 ('builtin:box', 'clipped')])
-def test_start_at_equilibrium_stays_at_rest(mesh, force_method):
+@pytest.mark.parametrize('precision, tolerance', [('float64', 1e-9), ('float32', 1e-6)])
+def test_start_at_equilibrium_stays_at_rest(mesh, force_method, precision, tolerance):
+    """The pose solved here (float64) is where the compiled load balances.
+
+    float64 sums: measured 1e-14 m after 3 s.  float32 (the default): each centroid depth is
+    rounded by ~2 eps (|s - p_z| + 6 |r|) ~ 1e-7 m at these sizes (test_kernel_float32.py's
+    bound), so the float32 load balances that far from the float64 pose and the hull settles
+    there: measured 1e-8 to 9e-8 m; a wrong equilibrium is off by millimetres.
+    """
     from ship_sim.dynamics.simulation import Simulation
     sim = Simulation(calm(**{'ship.mesh': mesh, 'hydrostatics.method': force_method,
-                             'ship.start_at_equilibrium': True}))
+                             'ship.start_at_equilibrium': True, 'solver.precision': precision}))
     start = sim.state.position.copy()
     state = sim.step(60)
-    # Measured 1e-14 m after 3 s: the compiled force balances at the pose found here.
-    assert np.linalg.norm(state.position - start) < 1e-9
-    assert np.linalg.norm(state.angular_velocity) < 1e-9
+    assert np.linalg.norm(state.position - start) < tolerance
+    assert np.linalg.norm(state.angular_velocity) < tolerance
 
 
 @pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)

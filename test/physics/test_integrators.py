@@ -192,7 +192,8 @@ def test_orders_hold_in_a_moving_sea():
                      'ocean.significant_wave_height': 1.5, 'ocean.peak_period': 8.0,
                      'ocean.grid_size': 16, 'ocean.patch_size': 200.0,
                      'ship.initial_position': [6.25, 6.25, -4.0],
-                     'ship.initial_orientation': [0.1, 0.05, 0.3], 'solver.frame_rate': 5.0})
+                     'ship.initial_orientation': [0.1, 0.05, 0.3], 'solver.frame_rate': 5.0,
+                     'solver.precision': 'float64'})   # float32 sums: a 1e-7 floor
     hull = load_hull(config)
 
     def final(method: str, substeps: int) -> np.ndarray:

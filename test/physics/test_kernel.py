@@ -184,7 +184,8 @@ def test_frame_reports_evaluations_and_end_state_force():
     """out[] holds the load of the end state: equal to a fresh evaluation at that pose."""
     sim = _posed('builtin:torus', (0.0, 0.0, 0.3), (0.1, 0.0, 0.0),
                  {'solver.substeps': 4, 'hydrostatics.method': 'centroid',
-                  'ocean.precision': 'float64'})   # the reference's method and exact grids
+                  'ocean.precision': 'float64',    # the reference's method, exact grids
+                  'solver.precision': 'float64'})  # and float64 sums
     state = sim.step(3)
     eta, rate = sim.ocean.height_and_rate(state.time)
     ref = hull_hydrostatics(sim.hull, state.position, state.orientation,

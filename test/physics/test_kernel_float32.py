@@ -206,3 +206,34 @@ def test_float32_trajectory_is_close_to_float64_and_identical_across_processes(m
     # far less than a micrometre; a wrong float32 sum (a cell off, a lost triangle) by mm
     gap = np.abs(state32[position] - state64[position]).max()
     assert 0.0 < gap < 1e-6, gap
+
+
+@pytest.mark.parametrize('mesh', sorted(POSES))
+def test_still_water_wet_rows_are_summed_in_closed_form(mesh):
+    """float32 in still water: the certainly wet rows in float64 closed form (prefix sums).
+
+    A fully submerged hull (every row certainly wet, no band to sum in float32) must get
+    Archimedes' load to float64 accuracy: F = rho g V up (V and the centre of buoyancy B from
+    trimesh's mass properties of the mesh) and the torque (B - G) x F about the COM G.  The
+    float32 block sums would be off by ~1e-7 of the load (the rounding bound above).
+    """
+    import trimesh
+    position, euler = POSES[mesh]
+    sim = Simulation(Config({'ship.mesh': mesh, **FLAT, **METHODS['level'],
+                             'ship.initial_position': [position[0], position[1], -6.0],
+                             'ship.initial_orientation': list(euler)}))
+    assert sim.config['solver.precision'] == 'float32'          # the default
+    ((_, _, _, _), (acc32, rot, _, _)), state, params = _loads(sim)
+    solid = trimesh.Trimesh(np.asarray(sim.hull.vertices, float),
+                            np.asarray(sim.hull.faces), process=False)
+    rho_g = params[kernel.P_DENSITY] * params[kernel.P_GRAVITY]
+    buoyancy = np.array([0.0, 0.0, rho_g * solid.volume])
+    world_com = state[kernel.STATE.span('pos')]
+    # the hull's mass centre (its painted masses) sits at the simulation's position
+    lever = rot @ (solid.center_mass - np.asarray(sim.hull.center_of_mass, float))
+    force = rot @ acc32[kernel.LOAD.span('force')]
+    torque = rot @ acc32[kernel.LOAD.span('torque')]
+    np.testing.assert_allclose(force, buoyancy, rtol=0, atol=1e-12 * buoyancy[2])
+    np.testing.assert_allclose(torque, np.cross(lever, buoyancy), rtol=0,
+                               atol=1e-11 * buoyancy[2])
+    assert world_com[2] == pytest.approx(-6.0)

@@ -51,8 +51,9 @@ def test_state_contract(box):
 
 @pytest.mark.thesis_model    # the thesis' free-floating ship (test/conftest.py)
 def test_archimedes_box_rests_at_its_draft(box):
-    """Mass = half the box's volume of water: at z = 0 the force balances M g exactly."""
-    sim = Simulation(Config(CALM), hull=box)
+    """Mass = half the box's volume of water: at z = 0 the force balances M g exactly
+    (float64 sums; float32 rounding leaves ~5e-10 m of the band's rows)."""
+    sim = Simulation(Config({**CALM, 'solver.precision': 'float64'}), hull=box)
     weight = box.total_mass * sim.config['gravity']
     assert sim.state.force[2] == pytest.approx(weight, rel=1e-12)
     state = sim.step(50)

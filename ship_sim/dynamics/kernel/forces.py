@@ -35,13 +35,13 @@ from ship_sim.dynamics.layout import (F_AM, F_AN, F_AREA, F_LEVEL_MOMENT, F_R, F
                                       HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
                                       L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
                                       M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
-                                      P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP,
-                                      P_ZMAX, PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS,
-                                      T_AM, T_AN, T_AREA, T_KEY_CENTROID, T_KEY_LOWEST, T_N,
-                                      T_R, T_RADIUS, V_CORNER0, V_CORNER1, V_CORNER2,
-                                      V_LEVEL_MOMENT, V_LEVEL_MOMENT_SUM, V_RADIUS_PREFIX,
-                                      W_I0, W_J0, W_NX, W_NY, W_USE, W_ZMAX, W_ZMIN,
-                                      WIN_INFO_SIZE)
+                                      P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX,
+                                      PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS, T_AM, T_AN,
+                                      T_AREA, T_KEY_CENTROID, T_KEY_LOWEST, T_N, T_R, T_RADIUS,
+                                      V_AM_R_SUM, V_AM_SUM, V_AN_R_SUM, V_AN_SUM, V_AREA_SUM,
+                                      V_CORNER0, V_CORNER1, V_CORNER2, V_LEVEL_MOMENT,
+                                      V_LEVEL_MOMENT_SUM, V_RADIUS_PREFIX, W_I0, W_J0, W_NX, W_NY,
+                                      W_USE, W_ZMAX, W_ZMIN, WIN_INFO_SIZE)
 from ship_sim.geometry.rotation import rotate
 
 #: LLVM flags for the triangle sums: reassociation and fused multiply-add only (no
@@ -767,6 +767,31 @@ def _level_block(table, start, stop, scratch, cells):
     return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8, cut
 
 
+@njit(cache=True, inline='always')
+def _still_wet_sums(verts, last, base, upx, upy, upz):
+    """Closed forms over the fully wet rows [0, last] in still water (float64): the depth
+    d = base - up . r is linear in the centroid offset, so sum d A n = base S_an - P_an up and
+    sum d A (r x n) = base S_am - P_am up (prefix sums of the vertex table), and the wet area
+    is the prefix sum of A."""
+    f = V_AN_SUM
+    p = V_AN_R_SUM
+    fx = base * verts[last, f] - (verts[last, p] * upx + verts[last, p + 1] * upy
+                                  + verts[last, p + 2] * upz)
+    fy = base * verts[last, f + 1] - (verts[last, p + 3] * upx + verts[last, p + 4] * upy
+                                      + verts[last, p + 5] * upz)
+    fz = base * verts[last, f + 2] - (verts[last, p + 6] * upx + verts[last, p + 7] * upy
+                                      + verts[last, p + 8] * upz)
+    f = V_AM_SUM
+    p = V_AM_R_SUM
+    mx = base * verts[last, f] - (verts[last, p] * upx + verts[last, p + 1] * upy
+                                  + verts[last, p + 2] * upz)
+    my = base * verts[last, f + 1] - (verts[last, p + 3] * upx + verts[last, p + 4] * upy
+                                      + verts[last, p + 5] * upz)
+    mz = base * verts[last, f + 2] - (verts[last, p + 6] * upx + verts[last, p + 7] * upy
+                                      + verts[last, p + 8] * upz)
+    return fx, fy, fz, mx, my, mz, verts[last, V_AREA_SUM]
+
+
 @njit(cache=True, fastmath=_SUM_FASTMATH)
 def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, params, modes,
                 winfo, acc):
@@ -810,8 +835,13 @@ def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, param
     # the centroid rule over rows [0, n_tri); the level waterline: its closed forms over the
     # certainly wet rows [0, n_wet) (their [n]x M summed in advance), then rows [n_wet, n_tri)
     first = n_tri if not level else n_wet
-    for start in range(0, first, BLOCK):
-        stop = min(start + BLOCK, first)
+    summed = first                    # rows [0, summed) summed block by block
+    if level and flat and n_wet > 0:  # still water: the fully wet rows in closed form
+        fx, fy, fz, mx, my, mz, wet = _still_wet_sums(verts, n_wet - 1, sea - pz, upx, upy,
+                                                      upz)
+        summed = 0
+    for start in range(0, summed, BLOCK):
+        stop = min(start + BLOCK, summed)
         _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx, last_j,
                       last_i, flat, scratch, cells)
         if level:

@@ -1,7 +1,8 @@
 """Node benchmark (imports rclpy): the ROS 2 node at the thesis' settings, paced at real time.
 
 For ``builtin:torus`` and ``builtin:cargo`` (20 fps x 100 sub-steps, composition4, mild Ochi
-sea, default publishing: state topics every frame, wave grid 2 Hz, hull 1 Hz) the node runs
+sea, default publishing: state topics every frame, wave grid 2 Hz, hull 1 Hz; the thesis' model,
+and the cargo once more with the defaults for the model and its control) the node runs
 at ``real_time_factor`` 1.0 in its own executor for a few wall seconds, with a subscriber on
 each state topic so publishing really serialises.  Printed: achieved real-time factor, CPU use
 (process CPU time / wall time, 1.0 = one core), the mean step cost per frame and the mean
@@ -35,6 +36,14 @@ THESIS = {
     'control.mode': 'force',                 # the thesis' model: the PID force, no actuators,
     'hydrodynamics.model': 'thesis',         # no radiation
 }
+
+#: (label, settings) per row: both hulls in the thesis' model, and the cargo with the defaults
+#: the product ships for everything the thesis does not fix (its issue 10 target: <= 0.4 core)
+ROWS = (('builtin:torus', dict(THESIS, **{'ship.mesh': 'builtin:torus'})),
+        ('builtin:cargo', dict(THESIS, **{'ship.mesh': 'builtin:cargo'})),
+        ('defaults', {key: value for key, value in THESIS.items()
+                      if key not in ('control.mode', 'hydrodynamics.model')}
+         | {'ship.mesh': 'builtin:cargo'}))
 
 
 def _measure(config: Config, seconds: float, domain: int) -> dict:
@@ -109,8 +118,7 @@ def run(config: Config, args: argparse.Namespace) -> None:
               'composition4, mild Ochi sea, default publishing):')
         print(f"{'hull':<15}{'triangles':>10}{'RTF':>7}{'CPU':>7}{'CPU/sim':>8}{'step ms':>9}"
               f"{'step CPU':>9}{'pub ms':>8}{'state ms':>9}{'grid ms':>9}{'hull ms':>9}")
-        for mesh in ('builtin:torus', 'builtin:cargo'):
-            values = dict(THESIS, **{'ship.mesh': mesh})
+        for mesh, values in ROWS:
             result = _measure(config.replace(values), seconds, domain)
             print(f"{mesh:<15}{result['triangles']:>10}{result['rtf']:>7.2f}"
                   f"{result['cpu']:>7.2f}{result['cpu'] / max(result['rtf'], 1e-9):>8.2f}"
@@ -118,7 +126,9 @@ def run(config: Config, args: argparse.Namespace) -> None:
                   f"{result['publish_ms']:>8.3f}"
                   f"{result['state_ms']:>9.3f}{result['grid_ms']:>9.2f}"
                   f"{result['hull_ms']:>9.2f}", flush=True)
-        print('RTF = simulated s per wall s; CPU = process CPU s per wall s (1.0 = one core); '
+        print("'defaults': the cargo with the product's defaults for the model and its "
+              'control (hydrodynamics.model linear, control.mode auto), the rest as above; '
+              'RTF = simulated s per wall s; CPU = process CPU s per wall s (1.0 = one core); '
               'CPU/sim = CPU s per simulated s (> 1: one idle core cannot hold real time); '
               'step = one compiled frame (wall, and CPU of this thread); pub = all publishing '
               'per frame (amortised); '
