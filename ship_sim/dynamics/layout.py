@@ -16,11 +16,13 @@ numbers a slot.
 - ``WINDOW`` (``W_``): the ocean window of a frame (kernel-internal), float64;
 - ``LOAD`` (``L_``): the body-frame pressure load of one evaluation (kernel-internal);
 - ``CONTROL`` (``C_``): the controller's force and yaw torque (kernel-internal);
-- ``SINGLE`` (``F_``): the float32 rows of the triangle table (``solver.precision`` float32).
+- ``SINGLE`` (``F_``): the float32 rows of the triangle table (``solver.precision`` float32);
+- ``BAND`` (``B_``): float64 rows of the triangle and vertex tables for the branch-free
+  clipping of the 'level' waterline's band in that mode.
 
 Each layout's size has a constant too: ``STATE_SIZE``, ``TRI_COLS``, ``VERTEX_COLS``,
 ``PARAM_SIZE``, ``MODE_SIZE``, ``OUT_SIZE``, ``WIN_INFO_SIZE``, ``LOAD_SIZE``,
-``CONTROL_SIZE``, ``SINGLE_ROWS`` (:data:`LAYOUTS`).
+``CONTROL_SIZE``, ``SINGLE_ROWS``, ``BAND_ROWS`` (:data:`LAYOUTS`).
 """
 from __future__ import annotations
 
@@ -194,6 +196,27 @@ F_AREA = SINGLE.offset('area')
 F_RADIUS = SINGLE.offset('radius')
 F_LEVEL_MOMENT = SINGLE.offset('level_moment')
 SINGLE_ROWS = SINGLE.size
+
+# --- solver.precision float32, 'level' waterline: the rows the waterline may cross, float64 ---
+# band[B_EDGE + 3 k + c, a] is component c of corner k minus the centroid of triangle a: the
+# branch-free float64 clipping pass over contiguous rows (ship_sim/dynamics/kernel/forces.py)
+BAND = Layout('band', 'B_', (
+    Field('r', 3, 'centroid offset r_a,init, m'),
+    Field('edge', 9, 'corner k - centroid, k = 0, 1, 2, m'),
+    Field('n', 3, 'unit normal'),
+    Field('an', 3, 'A n, m^2'),
+    Field('am', 3, 'A (r x n), m^3'),
+    Field('area', 1, 'A, m^2'),
+    Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
+))
+B_R = BAND.offset('r')
+B_EDGE = BAND.offset('edge')
+B_N = BAND.offset('n')
+B_AN = BAND.offset('an')
+B_AM = BAND.offset('am')
+B_AREA = BAND.offset('area')
+B_LEVEL_MOMENT = BAND.offset('level_moment')
+BAND_ROWS = BAND.size
 
 # --- parameter vector -----------------------------------------------------------------------
 PARAMS = Layout('params', 'P_', (
@@ -426,11 +449,11 @@ HYDRO_SIZE = HYDRO.size
 LAYOUTS = {'STATE_SIZE': STATE, 'TRI_COLS': TRIANGLE, 'VERTEX_COLS': VERTEX,
            'PARAM_SIZE': PARAMS, 'MODE_SIZE': MODES, 'OUT_SIZE': OUT, 'WIN_INFO_SIZE': WINDOW,
            'LOAD_SIZE': LOAD, 'CONTROL_SIZE': CONTROL, 'HYDRO_SIZE': HYDRO,
-           'SINGLE_ROWS': SINGLE}
+           'SINGLE_ROWS': SINGLE, 'BAND_ROWS': BAND}
 
 __all__ = (['Field', 'Layout', 'LAYOUTS', 'HYDRO_CENTROID', 'HYDRO_CLIPPED', 'HYDRO_METHODS',
             'HYDRODYNAMICS_THESIS', 'HYDRODYNAMICS_LINEAR', 'HYDRODYNAMICS_MODELS', 'HYDRO',
-            'PRECISION_FLOAT32', 'PRECISION_FLOAT64', 'PRECISIONS', 'SINGLE',
+            'PRECISION_FLOAT32', 'PRECISION_FLOAT64', 'PRECISIONS', 'SINGLE', 'BAND',
             'FROUDE_KRYLOV_LINEAR', 'FROUDE_KRYLOV_NONLINEAR', 'FROUDE_KRYLOV_MODELS',
             'ROTATION_MOMENTUM', 'ROTATION_MODES', 'ROTATION_THESIS', 'STATE', 'TRIANGLE',
             'VERTEX', 'PARAMS', 'MODES', 'OUT', 'WINDOW', 'LOAD', 'CONTROL', 'VESSEL_STRIPS',

@@ -5,7 +5,8 @@
   level waterline), on a wavy and a flat sea, for two hulls;
 - the float32 path really runs (no silent fall-back to float64): its results differ from the
   float64 ones (which are deterministic, so a fall-back would reproduce them to the bit), and
-  its work arrays are float32;
+  its work arrays are float32; in still water its 'level' waterline is exact to float64
+  accuracy (closed forms for the wet rows, the band at float64 depths);
 - float32 trajectories agree with float64 ones to float32 rounding and are bit-identical
   across two processes.
 
@@ -144,9 +145,14 @@ def test_float32_load_agrees_with_float64_within_the_rounding_bound(mesh, method
     assert abs(acc32[kernel.L_WET_AREA] - acc64[kernel.L_WET_AREA]) <= area_tol
     # the float32 sums ran: float64 is deterministic, so a fall-back would match to the bit
     assert np.any(acc32[:kernel.L_WET_AREA] != acc64[:kernel.L_WET_AREA])
-    # ... and their error is of float32 size, not float64's (relative > 1e-12)
     scale = np.abs(acc64[kernel.LOAD.span('force')]).max()
-    assert force_err.max() > 1e-12 * scale
+    if sea == 'flat' and method == 'level':
+        # still water: the wet rows in closed form and the band at float64 depths, so the
+        # float64 sums' accuracy although the path is the float32 one (the work arrays)
+        assert force_err.max() <= 1e-12 * scale
+    else:
+        # ... and their error is of float32 size, not float64's (relative > 1e-12)
+        assert force_err.max() > 1e-12 * scale
 
 
 def test_float32_work_arrays_only_where_the_float32_sums_run():
@@ -160,9 +166,12 @@ def test_float32_work_arrays_only_where_the_float32_sums_run():
         modes[kernel.M_PRECISION] = layout.PRECISIONS[precision]
         modes[kernel.M_HYDRO] = (layout.HYDRO_CENTROID if method == 'centroid'
                                  else layout.HYDRO_LEVEL)
-        table, win32, scratch, cells = forces.single_workspace(inputs['tri'], inputs['verts'],
-                                                               modes, win)
+        table, win32, scratch, cells, band = forces.single_workspace(
+            inputs['tri'], inputs['verts'], modes, win)
         assert table.shape[0] == rows
+        # the level waterline's band (float64, branch-free clipping) only where it runs
+        assert band.dtype == np.float64 and band.shape[0] == (
+            kernel.BAND_ROWS if rows and method == 'level' else 0)
         assert (table.dtype, win32.dtype, scratch.dtype, cells.dtype) == (
             np.float32, np.float32, np.float32, np.int32)
         if rows:

@@ -31,7 +31,8 @@ import numpy as np
 from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in_window,
                                              setup_window, surface_height, window_height)
-from ship_sim.dynamics.layout import (F_AM, F_AN, F_AREA, F_LEVEL_MOMENT, F_R, F_RADIUS,
+from ship_sim.dynamics.layout import (B_AM, B_AN, B_AREA, B_EDGE, B_LEVEL_MOMENT, B_N, B_R,
+                                      BAND_ROWS, F_AM, F_AN, F_AREA, F_LEVEL_MOMENT, F_R, F_RADIUS,
                                       HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
                                       L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
                                       M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
@@ -567,8 +568,10 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 # from the COM, its cell and bilinear fractions in the frame's ocean window and its depth
 # below the still surface, into small local arrays; (2) a second pass gathers the four window
 # heights of each cell, blends them and accumulates d A n, d A (r x n) and the wetted area
-# (the level waterline also the fully wet rows' [n]x M, and it lists the rows the waterline
-# crosses, clipped afterwards in float64 by corner_piece at their float32 depth).  float32:
+# (the level waterline: the rows certainly under the lowest surface so; the band of rows the
+# waterline may cross is clipped by a branch-free float64 pass over contiguous rows at their
+# float32 depth, or in still water at their float64 depth and the wet rows in closed form,
+# _still_wet_sums).  float32:
 # the offsets from the COM (never world coordinates, so the rounding does not grow with the
 # distance from the origin), the window's heights and each block's sums; float64: the pose,
 # the sums over the blocks, rho g and the rigid state.  They need the whole hull inside the
@@ -578,23 +581,26 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 
 #: Triangles per block: the local arrays of phase 1 stay in the L1 cache.
 BLOCK = 128
-#: Rows of the float32 scratch of a block: fractions ax, ay, depth, the cut rows' depths.
-_AX, _AY, _DEPTH, _CUT_DEPTH = 0, 1, 2, 3
-#: Rows of the int32 scratch of a block: window cell, the cut rows' indices.
-_CELL, _CUT_ROW = 0, 1
+#: Rows of the float32 scratch of a block: fractions ax, ay, depth.
+_AX, _AY, _DEPTH = 0, 1, 2
+#: Rows of the int32 scratch of a block: window cell.
+_CELL = 0
 
 
 @njit(cache=True)
 def single_workspace(tri, verts, modes, win):
-    """The float32 work arrays of a frame: (table, window, float32 scratch, int32 scratch).
+    """The float32 work arrays of a frame: (table, window, float32 scratch, int32 scratch,
+    band).
 
     Empty (0 rows) when the frame runs the float64 sums (``solver.precision`` float64 or the
     'corners' waterline).  The table is :data:`ship_sim.dynamics.layout.SINGLE`: one float32
-    row per field column, one column per triangle.
+    row per field column, one column per triangle; the band (the 'level' waterline only, else
+    empty) is :data:`ship_sim.dynamics.layout.BAND`, float64, laid out the same way.
     """
+    band = np.empty((0, 0))
     if modes[M_PRECISION] != PRECISION_FLOAT32 or modes[M_HYDRO] == HYDRO_CLIPPED:
         return (np.empty((0, 0), dtype=np.float32), np.empty(0, dtype=np.float32),
-                np.empty((0, 0), dtype=np.float32), np.empty((0, 0), dtype=np.int32))
+                np.empty((0, 0), dtype=np.float32), np.empty((0, 0), dtype=np.int32), band)
     n = tri.shape[0]
     table = np.empty((SINGLE_ROWS, n), dtype=np.float32)
     for a in range(n):
@@ -606,8 +612,22 @@ def single_workspace(tri, verts, modes, win):
         table[F_RADIUS, a] = tri[a, T_RADIUS]
         for k in range(9):
             table[F_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
+    if modes[M_HYDRO] == HYDRO_LEVEL:
+        band = np.empty((BAND_ROWS, n))
+        for a in range(n):
+            for k in range(3):
+                band[B_R + k, a] = tri[a, T_R + k]
+                band[B_N + k, a] = tri[a, T_N + k]
+                band[B_AN + k, a] = tri[a, T_AN + k]
+                band[B_AM + k, a] = tri[a, T_AM + k]
+                band[B_EDGE + k, a] = verts[a, V_CORNER0 + k] - tri[a, T_R + k]
+                band[B_EDGE + 3 + k, a] = verts[a, V_CORNER1 + k] - tri[a, T_R + k]
+                band[B_EDGE + 6 + k, a] = verts[a, V_CORNER2 + k] - tri[a, T_R + k]
+            band[B_AREA, a] = tri[a, T_AREA]
+            for k in range(9):
+                band[B_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
     return (table, np.zeros(win.size, dtype=np.float32),
-            np.zeros((4, BLOCK), dtype=np.float32), np.zeros((2, BLOCK), dtype=np.int32))
+            np.zeros((3, BLOCK), dtype=np.float32), np.zeros((1, BLOCK), dtype=np.int32), band)
 
 
 @njit(cache=True, inline='always')
@@ -707,64 +727,103 @@ def _centroid_block(table, start, stop, clamp, scratch):
 
 
 @njit(cache=True, inline='always')
-def _level_block(table, start, stop, scratch, cells):
-    """Phase 2b of the level waterline over rows [start, stop): float32 block sums over the
-    fully wet rows (d >= radius) of d A n, d A (r x n), A and [n]x M; the rows the waterline
-    may cross are listed in the scratch.  Returns the 16 sums and how many rows were listed."""
-    zero = np.float32(0.0)
-    one = np.float32(1.0)
-    fx = fy = fz = mx = my = mz = wet = zero
-    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = zero
-    depth = scratch[_DEPTH]
-    radius = table[F_RADIUS, start:stop]
-    area = table[F_AREA, start:stop]
-    anx = table[F_AN, start:stop]
-    any_ = table[F_AN + 1, start:stop]
-    anz = table[F_AN + 2, start:stop]
-    amx = table[F_AM, start:stop]
-    amy = table[F_AM + 1, start:stop]
-    amz = table[F_AM + 2, start:stop]
-    m = F_LEVEL_MOMENT
-    m0 = table[m, start:stop]
-    m1 = table[m + 1, start:stop]
-    m2 = table[m + 2, start:stop]
-    m3 = table[m + 3, start:stop]
-    m4 = table[m + 4, start:stop]
-    m5 = table[m + 5, start:stop]
-    m6 = table[m + 6, start:stop]
-    m7 = table[m + 7, start:stop]
-    m8 = table[m + 8, start:stop]
+def _band_block(band, start, stop, depth32, still, base, upx, upy, upz):
+    """The level waterline over rows [start, stop) of the band, branch-free in float64: each
+    row's corner depths d_k = d_c - up . (corner_k - centroid) on the plane level at its
+    centroid depth d_c (``still``, a constant at each call: d_c = base - up . r in float64;
+    else the float32 depth of phase 2a, ``depth32[k]``), then what :func:`corner_piece` does
+    with branches: the whole triangle when two or three corners are wet, plus (one wet) or
+    minus (two wet) the odd corner's piece.  Returns the 16 sums of :func:`_level_sums`."""
+    fx = fy = fz = mx = my = mz = wet = 0.0
+    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+    rx = band[B_R, start:stop]
+    ry = band[B_R + 1, start:stop]
+    rz = band[B_R + 2, start:stop]
+    e0x = band[B_EDGE, start:stop]
+    e0y = band[B_EDGE + 1, start:stop]
+    e0z = band[B_EDGE + 2, start:stop]
+    e1x = band[B_EDGE + 3, start:stop]
+    e1y = band[B_EDGE + 4, start:stop]
+    e1z = band[B_EDGE + 5, start:stop]
+    e2x = band[B_EDGE + 6, start:stop]
+    e2y = band[B_EDGE + 7, start:stop]
+    e2z = band[B_EDGE + 8, start:stop]
+    nx_ = band[B_N, start:stop]
+    ny_ = band[B_N + 1, start:stop]
+    nz_ = band[B_N + 2, start:stop]
+    anx = band[B_AN, start:stop]
+    any_ = band[B_AN + 1, start:stop]
+    anz = band[B_AN + 2, start:stop]
+    amx = band[B_AM, start:stop]
+    amy = band[B_AM + 1, start:stop]
+    amz = band[B_AM + 2, start:stop]
+    area = band[B_AREA, start:stop]
+    m = B_LEVEL_MOMENT
+    m0 = band[m, start:stop]
+    m1 = band[m + 1, start:stop]
+    m2 = band[m + 2, start:stop]
+    m3 = band[m + 3, start:stop]
+    m4 = band[m + 4, start:stop]
+    m5 = band[m + 5, start:stop]
+    m6 = band[m + 6, start:stop]
+    m7 = band[m + 7, start:stop]
+    m8 = band[m + 8, start:stop]
     for k in range(stop - start):
-        d = depth[k]
-        s = one if d >= radius[k] else zero
-        sd = s * d
-        wet += s * area[k]
-        fx += sd * anx[k]
-        fy += sd * any_[k]
-        fz += sd * anz[k]
-        mx += sd * amx[k]
-        my += sd * amy[k]
-        mz += sd * amz[k]
-        k0 += s * m0[k]
-        k1 += s * m1[k]
-        k2 += s * m2[k]
-        k3 += s * m3[k]
-        k4 += s * m4[k]
-        k5 += s * m5[k]
-        k6 += s * m6[k]
-        k7 += s * m7[k]
-        k8 += s * m8[k]
-    # the rows the waterline may cross (neither certainly wet nor dry): listed, a few a block
-    cut = 0
-    cut_row = cells[_CUT_ROW]
-    cut_depth = scratch[_CUT_DEPTH]
-    for k in range(stop - start):
-        d = depth[k]
-        if -radius[k] < d < radius[k]:
-            cut_row[cut] = start + k
-            cut_depth[cut] = d
-            cut += 1
-    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8, cut
+        if still:
+            dc = base - (upx * rx[k] + upy * ry[k] + upz * rz[k])
+        else:
+            dc = np.float64(depth32[k])
+        d0 = dc - (upx * e0x[k] + upy * e0y[k] + upz * e0z[k])
+        d1 = dc - (upx * e1x[k] + upy * e1y[k] + upz * e1z[k])
+        d2 = dc - (upx * e2x[k] + upy * e2y[k] + upz * e2z[k])
+        c0 = 1.0 if d0 > 0.0 else 0.0
+        c1 = 1.0 if d1 > 0.0 else 0.0
+        c2 = 1.0 if d2 > 0.0 else 0.0
+        count = c0 + c1 + c2
+        whole = 1.0 if count > 1.5 else 0.0          # two or three wet corners
+        # the odd corner (the wet one of one, the dry one of two) to o, the others to p, q
+        o0 = c0 != whole
+        o1 = (c1 != whole) & (c0 == whole)
+        do = d0 if o0 else (d1 if o1 else d2)
+        dp = d1 if o0 else d0
+        dq = d2 if (o0 | o1) else d1
+        eox = e0x[k] if o0 else (e1x[k] if o1 else e2x[k])
+        eoy = e0y[k] if o0 else (e1y[k] if o1 else e2y[k])
+        eoz = e0z[k] if o0 else (e1z[k] if o1 else e2z[k])
+        epx = e1x[k] if o0 else e0x[k]
+        epy = e1y[k] if o0 else e0y[k]
+        epz = e1z[k] if o0 else e0z[k]
+        eqx = e2x[k] if (o0 | o1) else e1x[k]
+        eqy = e2y[k] if (o0 | o1) else e1y[k]
+        eqz = e2z[k] if (o0 | o1) else e1z[k]
+        cut = (count > 0.5) & (count < 2.5)
+        sign = (1.0 - 2.0 * whole) if cut else 0.0    # +1: one wet corner, -1: two
+        t1 = do / ((do - dp) if cut else 1.0)
+        t2 = do / ((do - dq) if cut else 1.0)
+        piece = sign * t1 * t2 * area[k]              # signed area of the corner piece
+        pf = piece * do / 3.0                         # its int d dA
+        s12 = piece * do / 12.0                       # int r d dA = s12 (4 v_o + t1 .. + t2 ..)
+        pmx = s12 * (4.0 * (rx[k] + eox) + t1 * (epx - eox) + t2 * (eqx - eox))
+        pmy = s12 * (4.0 * (ry[k] + eoy) + t1 * (epy - eoy) + t2 * (eqy - eoy))
+        pmz = s12 * (4.0 * (rz[k] + eoz) + t1 * (epz - eoz) + t2 * (eqz - eoz))
+        wd = whole * dc
+        fx += wd * anx[k] + pf * nx_[k]
+        fy += wd * any_[k] + pf * ny_[k]
+        fz += wd * anz[k] + pf * nz_[k]
+        mx += wd * amx[k] + (pmy * nz_[k] - pmz * ny_[k])
+        my += wd * amy[k] + (pmz * nx_[k] - pmx * nz_[k])
+        mz += wd * amz[k] + (pmx * ny_[k] - pmy * nx_[k])
+        wet += whole * area[k] + piece
+        k0 += whole * m0[k]
+        k1 += whole * m1[k]
+        k2 += whole * m2[k]
+        k3 += whole * m3[k]
+        k4 += whole * m4[k]
+        k5 += whole * m5[k]
+        k6 += whole * m6[k]
+        k7 += whole * m7[k]
+        k8 += whole * m8[k]
+    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8
 
 
 @njit(cache=True, inline='always')
@@ -792,8 +851,8 @@ def _still_wet_sums(verts, last, base, upx, upy, upz):
     return fx, fy, fz, mx, my, mz, verts[last, V_AREA_SUM]
 
 
-@njit(cache=True, fastmath=_SUM_FASTMATH)
-def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, params, modes,
+@njit(cache=True, fastmath=_SUM_FASTMATH, error_model='numpy')
+def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz, params, modes,
                 winfo, acc):
     """The pressure load at pose (rot, p) in float32 (body frame, into acc as
     :func:`hydrostatic_body` writes it).
@@ -866,11 +925,15 @@ def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, param
         k6 = verts[last, V_LEVEL_MOMENT_SUM + 6]
         k7 = verts[last, V_LEVEL_MOMENT_SUM + 7]
         k8 = verts[last, V_LEVEL_MOMENT_SUM + 8]
+    still = sea - pz
     for start in range(first, n_tri, BLOCK):
         stop = min(start + BLOCK, n_tri)
-        _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx, last_j,
-                      last_i, flat, scratch, cells)
-        c = _level_block(table, start, stop, scratch, cells)
+        if flat:                        # still water: the depths in float64 in the pass
+            c = _band_block(band, start, stop, scratch[_DEPTH], True, still, upx, upy, upz)
+        else:
+            _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx,
+                          last_j, last_i, flat, scratch, cells)
+            c = _band_block(band, start, stop, scratch[_DEPTH], False, still, upx, upy, upz)
         fx += c[0]
         fy += c[1]
         fz += c[2]
@@ -887,19 +950,6 @@ def single_body(table, win32, scratch, cells, tri, verts, rot, px, py, pz, param
         k6 += c[13]
         k7 += c[14]
         k8 += c[15]
-        for q in range(c[16]):          # the waterline crosses these: clipped in float64
-            a = np.int64(cells[_CUT_ROW, q])
-            d = np.float64(scratch[_CUT_DEPTH, q])
-            sign, pf, pmx, pmy, pmz, piece, count = corner_piece(tri, verts, a, d, upx, upy,
-                                                                 upz)
-            if sign != 0.0:
-                fx, fy, fz, mx, my, mz, wet = add_corner_piece(
-                    tri, a, sign, pf, pmx, pmy, pmz, piece, fx, fy, fz, mx, my, mz, wet)
-            if count >= 2.0:            # two or three wet corners: the whole triangle too
-                fx, fy, fz, mx, my, mz, wet = add_whole(tri, a, d, fx, fy, fz, mx, my, mz,
-                                                        wet)
-                k0, k1, k2, k3, k4, k5, k6, k7, k8 = add_level_moment(
-                    verts, a, k0, k1, k2, k3, k4, k5, k6, k7, k8)
     rho_g = params[P_DENSITY] * params[P_GRAVITY]
     acc[L_FORCE] = -rho_g * fx
     acc[L_FORCE + 1] = -rho_g * fy
@@ -920,7 +970,7 @@ def evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, r
     else the float32 sums of :func:`single_body` where they apply, the float64 ones
     elsewhere.
     """
-    table, win32, scratch, cells = work
+    table, win32, scratch, cells, band = work
     if table.shape[0] == 0:
         evaluate(state, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, winfo, rot,
                  acc)
@@ -932,7 +982,7 @@ def evaluate_at_precision(state, tri, verts, params, modes, eta0, rate0, eta1, r
         for i in range(win.shape[0]):
             for j in range(nxw):
                 win32[i * nxw + j] = win[i, j]
-    if not single_body(table, win32, scratch, cells, tri, verts, rot, state[S_POS],
+    if not single_body(table, win32, scratch, cells, band, tri, verts, rot, state[S_POS],
                        state[S_POS + 1], state[S_POS + 2], params, modes, winfo, acc):
         hydrostatic_body(tri, verts, rot, state[S_POS], state[S_POS + 1], state[S_POS + 2],
                          state[S_TIME], params, modes, eta0, rate0, eta1, rate1, win, winfo,
