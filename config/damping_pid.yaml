@@ -16,3 +16,5 @@
       mode: force                     # the thesis experiment: PID force at the COM, no actuators
     hydrodynamics:
       model: thesis                   # the thesis experiment: rho g (eta - z), no radiation
+    solver:
+      precision: float64              # the thesis experiment: float64 triangle sums
