@@ -295,8 +295,8 @@ class _FrameReplay:
         for _ in range(frames):
             state = self.state.copy()
             state[self.time_index] = self.t0
-            kernel.advance_frame(state, sim._tri, sim._verts, self.params, self.modes,
-                                 sim._drift_coef, sim._kick_coef, sim._key_times,
+            kernel.advance_frame(state, sim._tri, sim._verts, sim._tables, self.params,
+                                 self.modes, sim._drift_coef, sim._kick_coef, sim._key_times,
                                  sim._key_pos, calm, calm, calm, calm, self.out)
         return (_cpu() - begin) / frames
 

@@ -184,6 +184,8 @@ class Simulation:
             np.einsum('fa,fb->fab', am, r).reshape(-1, 9), axis=0)
         verts[:, layout.V_AREA_SUM] = np.cumsum(area)
         self._verts = np.ascontiguousarray(verts)
+        # solver.precision float32's structure-of-arrays copies (built once per hull)
+        self._tables = kernel.forces.precision_tables(self._tri, self._verts)
         self._moments = moments
         self._first_moment = (np.asarray(hull.masses, float)[order, None] * r).sum(axis=0)
         self._bow = axes[0, :].copy()                      # model x axis, principal coords
@@ -407,12 +409,14 @@ class Simulation:
             if self._hydro is not None:
                 self._hydro.set_excitation(p, self._state, self._axes, self._bow, t0, t1)
             if self._pressure is None:
-                kernel.advance_frame(self._state, self._tri, self._verts, p, self._modes,
-                                     self._drift_coef, self._kick_coef, self._key_times,
-                                     self._key_pos, start[0], start[1], stop[0], stop[1], out)
+                kernel.advance_frame(self._state, self._tri, self._verts, self._tables, p,
+                                     self._modes, self._drift_coef, self._kick_coef,
+                                     self._key_times, self._key_pos, start[0], start[1],
+                                     stop[0], stop[1], out)
             else:                            # the incident pressure's levels at both ends
                 kernel.advance_frame_levels(
-                    self._state, self._tri, self._verts, p, self._modes, self._drift_coef,
+                    self._state, self._tri, self._verts, self._tables, p, self._modes,
+                    self._drift_coef,
                     self._kick_coef, self._key_times, self._key_pos, start[0], start[1],
                     stop[0], stop[1], self._pressure.levels(self._frame),
                     self._pressure.levels(self._frame + 1), self._pressure.level_z, out)
@@ -522,6 +526,7 @@ class Simulation:
 
     def kernel_inputs(self) -> dict:
         """The kernel's current argument arrays (for benchmarks and tests; do not modify)."""
-        return {'tri': self._tri, 'verts': self._verts, 'params': self._params,
+        return {'tri': self._tri, 'verts': self._verts, 'tables': self._tables,
+                'params': self._params,
                 'modes': self._modes, 'drift_coef': self._drift_coef,
                 'kick_coef': self._kick_coef, 'state': self._state}

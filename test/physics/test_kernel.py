@@ -213,9 +213,9 @@ def test_blown_up_state_does_not_crash_the_kernel(method):
         state[kernel.S_POS] = bad
         state[kernel.S_POS + 1] = -bad
         out = np.zeros(kernel.OUT_SIZE)
-        kernel.advance_frame(state, inputs['tri'], sim._verts, params, inputs['modes'],
-                             inputs['drift_coef'], inputs['kick_coef'], sim._key_times,
-                             sim._key_pos, eta0, rate0, eta1, rate1, out)
+        kernel.advance_frame(state, inputs['tri'], sim._verts, inputs['tables'], params,
+                             inputs['modes'], inputs['drift_coef'], inputs['kick_coef'],
+                             sim._key_times, sim._key_pos, eta0, rate0, eta1, rate1, out)
         assert not np.isfinite(state[kernel.S_POS]) or abs(state[kernel.S_POS]) > 1e100
 
 

@@ -75,7 +75,7 @@ def _loads(sim, t0=1.0, t1=1.05, t=1.02):
         if precision == 'float64':
             kernel.evaluate(state, tri, verts, params, modes, *grids, win, winfo, rot, acc)
         else:
-            work = forces.single_workspace(tri, verts, modes, win)
+            work = forces.single_workspace(sim.kernel_inputs()['tables'], modes, win)
             assert work[0].dtype == np.float32 and work[0].shape[1] == tri.shape[0]
             forces.evaluate_at_precision(state, tri, verts, params, modes, *grids, win, winfo,
                                          rot, acc, work)
@@ -166,8 +166,8 @@ def test_float32_work_arrays_only_where_the_float32_sums_run():
         modes[kernel.M_PRECISION] = layout.PRECISIONS[precision]
         modes[kernel.M_HYDRO] = (layout.HYDRO_CENTROID if method == 'centroid'
                                  else layout.HYDRO_LEVEL)
-        table, win32, scratch, cells, band = forces.single_workspace(
-            inputs['tri'], inputs['verts'], modes, win)
+        table, win32, scratch, cells, band = forces.single_workspace(inputs['tables'], modes,
+                                                                     win)
         assert table.shape[0] == rows
         # the level waterline's band (float64, branch-free clipping) only where it runs
         assert band.dtype == np.float64 and band.shape[0] == (
@@ -181,7 +181,7 @@ def test_float32_work_arrays_only_where_the_float32_sums_run():
     # the 'corners' waterline has no float32 sums: the float64 ones run
     modes[kernel.M_PRECISION] = layout.PRECISION_FLOAT32
     modes[kernel.M_HYDRO] = layout.HYDRO_CLIPPED
-    assert forces.single_workspace(inputs['tri'], inputs['verts'], modes, win)[0].size == 0
+    assert forces.single_workspace(inputs['tables'], modes, win)[0].size == 0
 
 
 TRAJECTORY = '''

@@ -77,8 +77,9 @@ def test_simulation_packs_arrays_of_the_layout_sizes():
     assert inputs['verts'].shape == (inputs['tri'].shape[0], layout.VERTEX_COLS)
     out = np.zeros(layout.OUT_SIZE)
     state = inputs['state'].copy()
-    kernel.advance_frame(state, inputs['tri'], inputs['verts'], inputs['params'],
-                         inputs['modes'], inputs['drift_coef'], inputs['kick_coef'],
+    kernel.advance_frame(state, inputs['tri'], inputs['verts'], inputs['tables'],
+                         inputs['params'], inputs['modes'], inputs['drift_coef'],
+                         inputs['kick_coef'],
                          np.zeros(1), np.zeros((1, 3)), np.zeros((1, 1)), np.zeros((1, 1)),
                          np.zeros((1, 1)), np.zeros((1, 1)), out)
     assert out[layout.O_EVALUATIONS] > 0.0

@@ -588,46 +588,52 @@ _CELL = 0
 
 
 @njit(cache=True)
-def single_workspace(tri, verts, modes, win):
-    """The float32 work arrays of a frame: (table, window, float32 scratch, int32 scratch,
-    band).
-
-    Empty (0 rows) when the frame runs the float64 sums (``solver.precision`` float64 or the
-    'corners' waterline).  The table is :data:`ship_sim.dynamics.layout.SINGLE`: one float32
-    row per field column, one column per triangle; the band (the 'level' waterline only, else
-    empty) is :data:`ship_sim.dynamics.layout.BAND`, float64, laid out the same way.
-    """
-    band = np.empty((0, 0))
-    if modes[M_PRECISION] != PRECISION_FLOAT32 or modes[M_HYDRO] == HYDRO_CLIPPED:
-        return (np.empty((0, 0), dtype=np.float32), np.empty(0, dtype=np.float32),
-                np.empty((0, 0), dtype=np.float32), np.empty((0, 0), dtype=np.int32), band)
+def precision_tables(tri, verts):
+    """The hull's tables for ``solver.precision: float32``, built once per hull: (SINGLE, the
+    float32 rows of the triangle table; BAND, the float64 rows the level waterline's band
+    pass reads).  Both are :mod:`ship_sim.dynamics.layout` layouts, one row per field column,
+    one column per triangle (structure of arrays)."""
     n = tri.shape[0]
     table = np.empty((SINGLE_ROWS, n), dtype=np.float32)
+    band = np.empty((BAND_ROWS, n))
     for a in range(n):
         for k in range(3):
             table[F_R + k, a] = tri[a, T_R + k]
             table[F_AN + k, a] = tri[a, T_AN + k]
             table[F_AM + k, a] = tri[a, T_AM + k]
+            band[B_R + k, a] = tri[a, T_R + k]
+            band[B_N + k, a] = tri[a, T_N + k]
+            band[B_AN + k, a] = tri[a, T_AN + k]
+            band[B_AM + k, a] = tri[a, T_AM + k]
+            band[B_EDGE + k, a] = verts[a, V_CORNER0 + k] - tri[a, T_R + k]
+            band[B_EDGE + 3 + k, a] = verts[a, V_CORNER1 + k] - tri[a, T_R + k]
+            band[B_EDGE + 6 + k, a] = verts[a, V_CORNER2 + k] - tri[a, T_R + k]
         table[F_AREA, a] = tri[a, T_AREA]
         table[F_RADIUS, a] = tri[a, T_RADIUS]
+        band[B_AREA, a] = tri[a, T_AREA]
         for k in range(9):
             table[F_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
-    if modes[M_HYDRO] == HYDRO_LEVEL:
-        band = np.empty((BAND_ROWS, n))
-        for a in range(n):
-            for k in range(3):
-                band[B_R + k, a] = tri[a, T_R + k]
-                band[B_N + k, a] = tri[a, T_N + k]
-                band[B_AN + k, a] = tri[a, T_AN + k]
-                band[B_AM + k, a] = tri[a, T_AM + k]
-                band[B_EDGE + k, a] = verts[a, V_CORNER0 + k] - tri[a, T_R + k]
-                band[B_EDGE + 3 + k, a] = verts[a, V_CORNER1 + k] - tri[a, T_R + k]
-                band[B_EDGE + 6 + k, a] = verts[a, V_CORNER2 + k] - tri[a, T_R + k]
-            band[B_AREA, a] = tri[a, T_AREA]
-            for k in range(9):
-                band[B_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
+            band[B_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
+    return table, band
+
+
+@njit(cache=True)
+def single_workspace(tables, modes, win):
+    """The float32 work arrays of a frame: (table, window, float32 scratch, int32 scratch,
+    band), the table and band from the hull's :func:`precision_tables`.
+
+    Table and band empty (0 rows) when the frame runs the float64 sums (``solver.precision``
+    float64 or the 'corners' waterline); the band also for the centroid rule.
+    """
+    empty32 = np.empty((0, 0), dtype=np.float32)
+    empty64 = np.empty((0, 0))
+    if modes[M_PRECISION] != PRECISION_FLOAT32 or modes[M_HYDRO] == HYDRO_CLIPPED:
+        return (empty32, np.empty(0, dtype=np.float32), empty32,
+                np.empty((0, 0), dtype=np.int32), empty64)
+    table, band = tables
     return (table, np.zeros(win.size, dtype=np.float32),
-            np.zeros((3, BLOCK), dtype=np.float32), np.zeros((1, BLOCK), dtype=np.int32), band)
+            np.zeros((3, BLOCK), dtype=np.float32), np.zeros((1, BLOCK), dtype=np.int32),
+            band if modes[M_HYDRO] == HYDRO_LEVEL else empty64)
 
 
 @njit(cache=True, inline='always')

@@ -94,24 +94,27 @@ def _kick(state, dt, tri, verts, params, modes, eta0, rate0, eta1, rate1, win, w
 
 
 @njit(cache=True, nogil=True)
-def advance_frame(state, tri, verts, params, modes, drift_coef, kick_coef, key_times, key_pos,
-                  eta0, rate0, eta1, rate1, out):
+def advance_frame(state, tri, verts, tables, params, modes, drift_coef, kick_coef, key_times,
+                  key_pos, eta0, rate0, eta1, rate1, out):
     """:func:`advance_frame_levels` without depth levels (every model but
     ``hydrodynamics.froude_krylov: nonlinear``)."""
-    advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef, key_times,
-                         key_pos, eta0, rate0, eta1, rate1, np.zeros((2, 0, 1, 1)),
+    advance_frame_levels(state, tri, verts, tables, params, modes, drift_coef, kick_coef,
+                         key_times, key_pos, eta0, rate0, eta1, rate1, np.zeros((2, 0, 1, 1)),
                          np.zeros((2, 0, 1, 1)), np.zeros(1), out)
 
 
 @njit(cache=True, nogil=True)
-def advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef, key_times,
-                         key_pos, eta0, rate0, eta1, rate1, levels0, levels1, level_z, out):
+def advance_frame_levels(state, tri, verts, tables, params, modes, drift_coef, kick_coef,
+                         key_times, key_pos, eta0, rate0, eta1, rate1, levels0, levels1, level_z,
+                         out):
     """Advance ``state`` in place by ``modes[M_SUBSTEPS]`` solver steps; fill ``out``.
 
     ``state``, ``tri`` (F rows), ``verts`` (F rows), ``params``, ``modes`` (int64) and ``out``
-    are packed as :mod:`ship_sim.dynamics.layout` declares; ``drift_coef``/``kick_coef`` the
-    stage coefficients of one solver step, ``key_times`` (K,) / ``key_pos`` (K, 3) the
-    keyframe trajectory, ``eta*``/``rate*`` the ocean grids at P_GRID_T0 / P_GRID_T1
+    are packed as :mod:`ship_sim.dynamics.layout` declares, ``tables`` the hull's float32
+    tables (:func:`ship_sim.dynamics.kernel.forces.precision_tables`); ``drift_coef`` and
+    ``kick_coef`` the stage coefficients of one solver step, ``key_times`` (K,) /
+    ``key_pos`` (K, 3) the keyframe trajectory, ``eta*``/``rate*`` the ocean grids at
+    P_GRID_T0 / P_GRID_T1
     (excluding sea level).  ``levels0``/``levels1`` (2, L, N, N): the incident dynamic
     head's depth levels (head, rate) at P_GRID_T0 / P_GRID_T1, the surface level
     excluded, ``level_z`` (L + 1,) their stretched depths from 0 down
@@ -130,7 +133,7 @@ def advance_frame_levels(state, tri, verts, params, modes, drift_coef, kick_coef
     hload = np.zeros(6)
     zbuf = np.zeros(state.shape[0] - STATE_SIZE)       # the radiation states' scratch
     win = make_window(state, tri, params, modes, eta0, rate0, eta1, rate1, rot, winfo)
-    work = single_workspace(tri, verts, modes, win)      # solver.precision float32 (else empty)
+    work = single_workspace(tables, modes, win)          # solver.precision float32 (else empty)
     fk_top = 0.0
     if modes[M_FROUDE_KRYLOV] != 0:                      # the incident surface's bound
         fk_top = frame_top(params, eta0, rate0, eta1, rate1)
