@@ -175,7 +175,9 @@ def test_clear_targets_is_reset_and_restore_keeping_the_motion(keyframes):
     for name, value in vars(cleared.state).items():
         assert np.array_equal(value, getattr(reference.state, name)), name
     for name, array in cleared.kernel_inputs().items():
-        assert np.array_equal(array, reference.kernel_inputs()[name]), name
+        other = reference.kernel_inputs()[name]
+        pairs = zip(array, other) if isinstance(array, tuple) else [(array, other)]  # tables
+        assert all(np.array_equal(a, b) for a, b in pairs), name
     fresh = Simulation(config).kernel_inputs()        # the configured targets again
     assert np.array_equal(cleared.kernel_inputs()['modes'], fresh['modes'])
     for field in ('target_pos', 'target_vel', 'heading_target'):
