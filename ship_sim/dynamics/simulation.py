@@ -525,7 +525,8 @@ class Simulation:
         return self.ocean.height_grid(t) + self.ocean.sea_level
 
     def kernel_inputs(self) -> dict:
-        """The kernel's current argument arrays (for benchmarks and tests; do not modify)."""
+        """The kernel's current argument arrays (for benchmarks and tests; do not modify);
+        ``tables`` is the pair of float32 tables (:func:`kernel.forces.precision_tables`)."""
         return {'tri': self._tri, 'verts': self._verts, 'tables': self._tables,
                 'params': self._params,
                 'modes': self._modes, 'drift_coef': self._drift_coef,
