@@ -18,7 +18,6 @@ from nav_msgs.msg import MapMetaData, Odometry
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
-from visualization_msgs.msg import Marker
 
 from ship_sim.io.rerun_log import RerunLog
 from ship_sim.ros import frames, markers, telemetry
@@ -63,7 +62,9 @@ class Publishing:
         # follows an external /clock: ship_sim.ros.pacing.ClockFollower)
         self.time_base: Any = _SIMULATION_TIME
         self._out: dict[str, Any] = {}
-        self._hull_marker: Optional[Marker] = None
+        # the hull and sea markers as serialised bytes ((layout key, SerializedMessage), or
+        # (key, None) when that layout could not be serialised: then message objects)
+        self._marker_bytes: dict[str, tuple] = {}
         self._static: Optional[tuple] = None   # the fixed transforms last sent on /tf_static
         self._grid_cache: Optional[tuple[float, Any]] = None   # (time, grid) of this frame
         self._rerun = (RerunLog(config['rerun_path'], simulation,
@@ -222,22 +223,54 @@ class Publishing:
     def hull(self, header_stamp: Time, config: Mapping[str, Any]) -> None:
         """The latched, frame-locked hull marker in ``child_frame_id`` (:mod:`.markers`).
 
-        Its points (mesh coordinates) never change, so the message is built once (again when
-        ``child_frame_id`` changes) and only its stamp is updated; RViz places it by ``/tf``.
+        Its points (mesh coordinates) never change, so the message is serialised once (again
+        when ``child_frame_id`` changes) and only its stamp is rewritten; RViz places it by
+        ``/tf``.
         """
-        marker = self._hull_marker
-        if marker is None or marker.header.frame_id != config['child_frame_id']:
-            marker = markers.hull_marker(self._simulation.hull, config, self._node.get_name())
-            self._hull_marker = marker
-        marker.header.stamp = header_stamp
-        self._out['hull'].publish(marker)
+        ns = self._node.get_name()
+        serialized = self._serialized('hull', config['child_frame_id'], lambda: (
+            markers.serialized_hull(self._simulation.hull, config, ns)))
+        if serialized is None:
+            marker = markers.hull_marker(self._simulation.hull, config, ns)
+            marker.header.stamp = header_stamp
+            self._out['hull'].publish(marker)
+            return
+        serialized.write('stamp', (header_stamp.sec, header_stamp.nanosec))
+        self._out['hull'].publish(serialized.data())
 
     def sea(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
-        """The ``sea`` marker: the sea around the ship at ``state``, in ``frame_id``."""
-        marker = markers.sea_marker(self._grid(state.time), self._simulation.ocean,
-                                    state.position, config, self._node.get_name())
-        marker.header.stamp = header_stamp
-        self._out['sea'].publish(marker)
+        """The ``sea`` marker: the sea around the ship at ``state``, in ``frame_id``; its bytes
+        are made once per window size and frame, then stamp, points and colours rewritten."""
+        ns = self._node.get_name()
+        points, colors = markers.sea_corners(self._grid(state.time), self._simulation.ocean,
+                                             state.position, config)
+        serialized = self._serialized('sea', (len(points), config['frame_id']), lambda: (
+            markers.serialized_sea(len(points), config, ns)))
+        if serialized is None:
+            marker = markers.sea_marker(self._grid(state.time), self._simulation.ocean,
+                                        state.position, config, ns)
+            marker.header.stamp = header_stamp
+            self._out['sea'].publish(marker)
+            return
+        serialized.write('stamp', (header_stamp.sec, header_stamp.nanosec))
+        serialized.write('points', points)
+        serialized.write('colors', colors)
+        self._out['sea'].publish(serialized.data())
+
+    def _serialized(self, name: str, key: Any, make: Any) -> Optional[Any]:
+        """The marker ``name``'s serialised bytes for layout ``key`` (made by ``make``), or
+        None when they cannot be made (said once; the marker is then sent as a message)."""
+        cached = self._marker_bytes.get(name)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        try:
+            serialized = make()
+        except ValueError as error:
+            self._node.get_logger().warning(f'publishing the {name} marker as a message '
+                                            f'object (slower): {error}')
+            serialized = None
+        self._marker_bytes[name] = (key, serialized)
+        return serialized
 
     def sensors(self, state: Any, header_stamp: Time, config: Mapping[str, Any]) -> None:
         """``imu``, ``gps/fix`` and ``gps/vel`` when due (:mod:`ship_sim.sensors.suite`), stamped

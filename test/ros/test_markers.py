@@ -52,6 +52,7 @@ def test_sea_marker_matches_the_ocean_and_the_image_is_north_up(rig):
     node, config = start(rig, {'sea_view.rate': 4.0, 'wave_height_rate': 4.0,
                                'sea_view.size': 40.0})
     assert rig.spin_until(lambda: len(set(seas) & set(images)) >= 3, 240.0)
+    assert node.publishing._marker_bytes['sea'][1] is not None     # sent as serialised bytes
     ocean = OceanSurface(config)
     cell = ocean.cell_size
     n = ocean.grid_size
@@ -98,6 +99,7 @@ def test_hull_marker_is_latched_frame_locked_in_base_link(rig):
     rig.client.create_subscription(Marker, 'hull', late.append, LATCHED_QOS)
     assert rig.spin_until(lambda: late, 60.0)
     marker = late[0]
+    assert node.publishing._marker_bytes['hull'][1] is not None    # sent as serialised bytes
     assert marker.header.frame_id == config['child_frame_id']
     assert marker.frame_locked and marker.type == Marker.TRIANGLE_LIST
     p, q = marker.pose.position, marker.pose.orientation
