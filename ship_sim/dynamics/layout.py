@@ -18,7 +18,8 @@ numbers a slot.
 - ``CONTROL`` (``C_``): the controller's force and yaw torque (kernel-internal);
 - ``SINGLE`` (``F_``): the float32 rows of the triangle table (``solver.precision`` float32);
 - ``BAND`` (``B_``): float64 rows of the triangle and vertex tables for the branch-free
-  clipping of the 'level' waterline's band in that mode.
+  clipping of the 'level' waterline's band in that mode in still water (on waves the same
+  pass reads ``SINGLE``).
 
 Each layout's size has a constant too: ``STATE_SIZE``, ``TRI_COLS``, ``VERTEX_COLS``,
 ``PARAM_SIZE``, ``MODE_SIZE``, ``OUT_SIZE``, ``WIN_INFO_SIZE``, ``LOAD_SIZE``,
@@ -188,6 +189,8 @@ SINGLE = Layout('single', 'F_', (
     Field('area', 1, 'A, m^2'),
     Field('radius', 1, 'max distance of a vertex from the centroid, m'),
     Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
+    Field('edge', 9, 'corner k - centroid, k = 0, 1, 2, m (the level waterline on waves)'),
+    Field('n', 3, 'unit normal'),
 ))
 F_R = SINGLE.offset('r')
 F_AN = SINGLE.offset('an')
@@ -195,9 +198,11 @@ F_AM = SINGLE.offset('am')
 F_AREA = SINGLE.offset('area')
 F_RADIUS = SINGLE.offset('radius')
 F_LEVEL_MOMENT = SINGLE.offset('level_moment')
+F_EDGE = SINGLE.offset('edge')
+F_N = SINGLE.offset('n')
 SINGLE_ROWS = SINGLE.size
 
-# --- solver.precision float32, 'level' waterline: the rows the waterline may cross, float64 ---
+# --- float32 sums, 'level' waterline in still water: the rows it may cross, float64 ---------
 # band[B_EDGE + 3 k + c, a] is component c of corner k minus the centroid of triangle a: the
 # branch-free float64 clipping pass over contiguous rows (ship_sim/dynamics/kernel/forces.py)
 BAND = Layout('band', 'B_', (

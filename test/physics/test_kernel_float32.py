@@ -169,17 +169,23 @@ def test_float32_work_arrays_only_where_the_float32_sums_run():
         table, win32, scratch, cells, band = forces.single_workspace(inputs['tables'], modes,
                                                                      win)
         assert table.shape[0] == rows
-        # the level waterline's band (float64, branch-free clipping) only where it runs
-        assert band.dtype == np.float64 and band.shape[0] == (
-            kernel.BAND_ROWS if rows and method == 'level' else 0)
+        # the float64 band is still water's: on this wavy sea the level waterline's band pass
+        # reads the float32 table
+        assert band.dtype == np.float64 and band.shape[0] == 0
         assert (table.dtype, win32.dtype, scratch.dtype, cells.dtype) == (
             np.float32, np.float32, np.float32, np.int32)
         if rows:
             assert win32.size == win.size
             np.testing.assert_array_equal(table[kernel.F_AREA], np.float32(
                 inputs['tri'][:, kernel.T_AREA]))
-    # the 'corners' waterline has no float32 sums: the float64 ones run
+    # still water (the modes of a flat sea): the level waterline's band in float64 instead
+    modes = inputs['modes'].copy()
     modes[kernel.M_PRECISION] = layout.PRECISION_FLOAT32
+    modes[kernel.M_HYDRO] = layout.HYDRO_LEVEL
+    modes[kernel.M_FLAT] = 1
+    band = forces.single_workspace(inputs['tables'], modes, win)[4]
+    assert band.dtype == np.float64 and band.shape[0] == kernel.BAND_ROWS
+    # the 'corners' waterline has no float32 sums: the float64 ones run
     modes[kernel.M_HYDRO] = layout.HYDRO_CLIPPED
     assert forces.single_workspace(inputs['tables'], modes, win)[0].size == 0
 

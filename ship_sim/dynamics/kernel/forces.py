@@ -32,9 +32,9 @@ from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in_window,
                                              setup_window, surface_height, window_height)
 from ship_sim.dynamics.layout import (B_AM, B_AN, B_AREA, B_EDGE, B_LEVEL_MOMENT, B_N, B_R,
-                                      BAND_ROWS, F_AM, F_AN, F_AREA, F_LEVEL_MOMENT, F_R, F_RADIUS,
-                                      HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL, L_FORCE,
-                                      L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
+                                      BAND_ROWS, F_AM, F_AN, F_AREA, F_EDGE, F_LEVEL_MOMENT, F_N,
+                                      F_R, F_RADIUS, HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL,
+                                      L_FORCE, L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
                                       M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
                                       P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX,
                                       PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS, T_AM, T_AN,
@@ -569,9 +569,10 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 # below the still surface, into small local arrays; (2) a second pass gathers the four window
 # heights of each cell, blends them and accumulates d A n, d A (r x n) and the wetted area
 # (the level waterline: the rows certainly under the lowest surface so; the band of rows the
-# waterline may cross is clipped by a branch-free float64 pass over contiguous rows at their
-# float32 depth, or in still water at their float64 depth and the wet rows in closed form,
-# _still_wet_sums).  float32:
+# waterline may cross is clipped by a branch-free pass over contiguous rows, _band_block: on
+# waves in float32 at their float32 depth, SUB_BLOCK rows at a time, only where some row of
+# them may be cut (_wavy_band); in still water in float64 at their float64 depth, with the
+# wet rows in closed form, _still_wet_sums).  float32:
 # the offsets from the COM (never world coordinates, so the rounding does not grow with the
 # distance from the origin), the window's heights and each block's sums; float64: the pose,
 # the sums over the blocks, rho g and the rigid state.  They need the whole hull inside the
@@ -581,6 +582,14 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 
 #: Triangles per block: the local arrays of phase 1 stay in the L1 cache.
 BLOCK = 128
+#: The level waterline's fields (centroid, edges, normal, A n, A r x n, A, moments) in the
+#: BAND and SINGLE tables, for :func:`_band_block`.
+BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA, B_LEVEL_MOMENT)
+SINGLE_FIELDS = (F_R, F_EDGE, F_N, F_AN, F_AM, F_AREA, F_LEVEL_MOMENT)
+#: Band rows classified together on waves (all dry: skipped; all wet: whole triangles; else
+#: clipped): on the cargo hull in the mild sea ~35 % of the band is not clipped at 32 rows
+#: (16 is slower: per-call overhead; 128 leaves only ~25 % unclipped).
+SUB_BLOCK = 32
 #: Rows of the float32 scratch of a block: fractions ax, ay, depth.
 _AX, _AY, _DEPTH = 0, 1, 2
 #: Rows of the int32 scratch of a block: window cell.
@@ -591,8 +600,8 @@ _CELL = 0
 def precision_tables(tri, verts):
     """The hull's tables for ``solver.precision: float32``, built once per hull: (SINGLE, the
     float32 rows of the triangle table; BAND, the float64 rows the level waterline's band
-    pass reads).  Both are :mod:`ship_sim.dynamics.layout` layouts, one row per field column,
-    one column per triangle (structure of arrays)."""
+    pass reads in still water).  Both are :mod:`ship_sim.dynamics.layout` layouts, one row per
+    field column, one column per triangle (structure of arrays)."""
     n = tri.shape[0]
     table = np.empty((SINGLE_ROWS, n), dtype=np.float32)
     band = np.empty((BAND_ROWS, n))
@@ -608,6 +617,9 @@ def precision_tables(tri, verts):
             band[B_EDGE + k, a] = verts[a, V_CORNER0 + k] - tri[a, T_R + k]
             band[B_EDGE + 3 + k, a] = verts[a, V_CORNER1 + k] - tri[a, T_R + k]
             band[B_EDGE + 6 + k, a] = verts[a, V_CORNER2 + k] - tri[a, T_R + k]
+            table[F_N + k, a] = band[B_N + k, a]
+            for c in range(3):
+                table[F_EDGE + 3 * c + k, a] = band[B_EDGE + 3 * c + k, a]
         table[F_AREA, a] = tri[a, T_AREA]
         table[F_RADIUS, a] = tri[a, T_RADIUS]
         band[B_AREA, a] = tri[a, T_AREA]
@@ -623,7 +635,8 @@ def single_workspace(tables, modes, win):
     band), the table and band from the hull's :func:`precision_tables`.
 
     Table and band empty (0 rows) when the frame runs the float64 sums (``solver.precision``
-    float64 or the 'corners' waterline); the band also for the centroid rule.
+    float64 or the 'corners' waterline); the band unless the level waterline is in still
+    water (on waves its band pass reads the float32 table).
     """
     empty32 = np.empty((0, 0), dtype=np.float32)
     empty64 = np.empty((0, 0))
@@ -631,9 +644,10 @@ def single_workspace(tables, modes, win):
         return (empty32, np.empty(0, dtype=np.float32), empty32,
                 np.empty((0, 0), dtype=np.int32), empty64)
     table, band = tables
+    still = modes[M_HYDRO] == HYDRO_LEVEL and modes[M_FLAT] != 0
     return (table, np.zeros(win.size, dtype=np.float32),
             np.zeros((3, BLOCK), dtype=np.float32), np.zeros((1, BLOCK), dtype=np.int32),
-            band if modes[M_HYDRO] == HYDRO_LEVEL else empty64)
+            band if still else empty64)
 
 
 @njit(cache=True, inline='always')
@@ -702,13 +716,13 @@ def _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell, nx, 
 
 
 @njit(cache=True, inline='always')
-def _centroid_block(table, start, stop, clamp, scratch):
-    """Phase 2b of the centroid rule (2.19) over rows [start, stop): float32 block sums of
-    max(d, 0) A n, max(d, 0) A (r x n) and the wet area (``clamp`` False, a constant at each
-    call: rows certainly wet, d A n, d A (r x n) and A)."""
+def _centroid_block(table, start, stop, clamp, depth):
+    """Phase 2b of the centroid rule (2.19) over rows [start, stop) at their depths ``depth``
+    (from index 0): float32 block sums of max(d, 0) A n, max(d, 0) A (r x n) and the wet area
+    (``clamp`` False, a constant at each call: rows certainly wet, d A n, d A (r x n) and
+    A)."""
     zero = np.float32(0.0)
     fx = fy = fz = mx = my = mz = wet = zero
-    depth = scratch[_DEPTH]
     area = table[F_AREA, start:stop]
     anx = table[F_AN, start:stop]
     any_ = table[F_AN + 1, start:stop]
@@ -733,38 +747,50 @@ def _centroid_block(table, start, stop, clamp, scratch):
 
 
 @njit(cache=True, inline='always')
-def _band_block(band, start, stop, depth32, still, base, upx, upy, upz):
-    """The level waterline over rows [start, stop) of the band, branch-free in float64: each
+def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, one):
+    """The level waterline over rows [start, stop) of the band, branch-free: each
     row's corner depths d_k = d_c - up . (corner_k - centroid) on the plane level at its
     centroid depth d_c (``still``, a constant at each call: d_c = base - up . r in float64;
     else the float32 depth of phase 2a, ``depth32[k]``), then what :func:`corner_piece` does
     with branches: the whole triangle when two or three corners are wet, plus (one wet) or
-    minus (two wet) the odd corner's piece.  Returns the 16 sums of :func:`_level_sums`."""
-    fx = fy = fz = mx = my = mz = wet = 0.0
-    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
-    rx = band[B_R, start:stop]
-    ry = band[B_R + 1, start:stop]
-    rz = band[B_R + 2, start:stop]
-    e0x = band[B_EDGE, start:stop]
-    e0y = band[B_EDGE + 1, start:stop]
-    e0z = band[B_EDGE + 2, start:stop]
-    e1x = band[B_EDGE + 3, start:stop]
-    e1y = band[B_EDGE + 4, start:stop]
-    e1z = band[B_EDGE + 5, start:stop]
-    e2x = band[B_EDGE + 6, start:stop]
-    e2y = band[B_EDGE + 7, start:stop]
-    e2z = band[B_EDGE + 8, start:stop]
-    nx_ = band[B_N, start:stop]
-    ny_ = band[B_N + 1, start:stop]
-    nz_ = band[B_N + 2, start:stop]
-    anx = band[B_AN, start:stop]
-    any_ = band[B_AN + 1, start:stop]
-    anz = band[B_AN + 2, start:stop]
-    amx = band[B_AM, start:stop]
-    amy = band[B_AM + 1, start:stop]
-    amz = band[B_AM + 2, start:stop]
-    area = band[B_AREA, start:stop]
-    m = B_LEVEL_MOMENT
+    minus (two wet) the odd corner's piece.  Returns the 16 sums of :func:`_level_sums`.
+
+    ``band`` is the BAND table (float64, ``fields`` = :data:`BAND_FIELDS`) or the SINGLE one
+    (float32, :data:`SINGLE_FIELDS`; waves only), and the pass runs in the arithmetic of
+    ``one`` (and of ``base`` and ``up``): 1.0 or ``np.float32(1)``.  Every constant derives
+    from ``one``, so float32 arithmetic stays float32."""
+    f_r, f_edge, f_n, f_an, f_am, f_area, f_moment = fields
+    zero = one - one
+    two = one + one
+    three = two + one
+    four = two + two
+    twelve = three * four
+    half = one / two
+    fx = fy = fz = mx = my = mz = wet = zero
+    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = zero
+    rx = band[f_r, start:stop]
+    ry = band[f_r + 1, start:stop]
+    rz = band[f_r + 2, start:stop]
+    e0x = band[f_edge, start:stop]
+    e0y = band[f_edge + 1, start:stop]
+    e0z = band[f_edge + 2, start:stop]
+    e1x = band[f_edge + 3, start:stop]
+    e1y = band[f_edge + 4, start:stop]
+    e1z = band[f_edge + 5, start:stop]
+    e2x = band[f_edge + 6, start:stop]
+    e2y = band[f_edge + 7, start:stop]
+    e2z = band[f_edge + 8, start:stop]
+    nx_ = band[f_n, start:stop]
+    ny_ = band[f_n + 1, start:stop]
+    nz_ = band[f_n + 2, start:stop]
+    anx = band[f_an, start:stop]
+    any_ = band[f_an + 1, start:stop]
+    anz = band[f_an + 2, start:stop]
+    amx = band[f_am, start:stop]
+    amy = band[f_am + 1, start:stop]
+    amz = band[f_am + 2, start:stop]
+    area = band[f_area, start:stop]
+    m = f_moment
     m0 = band[m, start:stop]
     m1 = band[m + 1, start:stop]
     m2 = band[m + 2, start:stop]
@@ -778,15 +804,15 @@ def _band_block(band, start, stop, depth32, still, base, upx, upy, upz):
         if still:
             dc = base - (upx * rx[k] + upy * ry[k] + upz * rz[k])
         else:
-            dc = np.float64(depth32[k])
+            dc = one * depth32[k]
         d0 = dc - (upx * e0x[k] + upy * e0y[k] + upz * e0z[k])
         d1 = dc - (upx * e1x[k] + upy * e1y[k] + upz * e1z[k])
         d2 = dc - (upx * e2x[k] + upy * e2y[k] + upz * e2z[k])
-        c0 = 1.0 if d0 > 0.0 else 0.0
-        c1 = 1.0 if d1 > 0.0 else 0.0
-        c2 = 1.0 if d2 > 0.0 else 0.0
+        c0 = one if d0 > zero else zero
+        c1 = one if d1 > zero else zero
+        c2 = one if d2 > zero else zero
         count = c0 + c1 + c2
-        whole = 1.0 if count > 1.5 else 0.0          # two or three wet corners
+        whole = one if count > one + half else zero  # two or three wet corners
         # the odd corner (the wet one of one, the dry one of two) to o, the others to p, q
         o0 = c0 != whole
         o1 = (c1 != whole) & (c0 == whole)
@@ -802,16 +828,16 @@ def _band_block(band, start, stop, depth32, still, base, upx, upy, upz):
         eqx = e2x[k] if (o0 | o1) else e1x[k]
         eqy = e2y[k] if (o0 | o1) else e1y[k]
         eqz = e2z[k] if (o0 | o1) else e1z[k]
-        cut = (count > 0.5) & (count < 2.5)
-        sign = (1.0 - 2.0 * whole) if cut else 0.0    # +1: one wet corner, -1: two
-        t1 = do / ((do - dp) if cut else 1.0)
-        t2 = do / ((do - dq) if cut else 1.0)
+        cut = (count > half) & (count < two + half)
+        sign = (one - two * whole) if cut else zero  # +1: one wet corner, -1: two
+        t1 = do / ((do - dp) if cut else one)
+        t2 = do / ((do - dq) if cut else one)
         piece = sign * t1 * t2 * area[k]              # signed area of the corner piece
-        pf = piece * do / 3.0                         # its int d dA
-        s12 = piece * do / 12.0                       # int r d dA = s12 (4 v_o + t1 .. + t2 ..)
-        pmx = s12 * (4.0 * (rx[k] + eox) + t1 * (epx - eox) + t2 * (eqx - eox))
-        pmy = s12 * (4.0 * (ry[k] + eoy) + t1 * (epy - eoy) + t2 * (eqy - eoy))
-        pmz = s12 * (4.0 * (rz[k] + eoz) + t1 * (epz - eoz) + t2 * (eqz - eoz))
+        pf = piece * do / three                       # its int d dA
+        s12 = piece * do / twelve                     # int r d dA = s12 (4 v_o + t1 .. + t2 ..)
+        pmx = s12 * (four * (rx[k] + eox) + t1 * (epx - eox) + t2 * (eqx - eox))
+        pmy = s12 * (four * (ry[k] + eoy) + t1 * (epy - eoy) + t2 * (eqy - eoy))
+        pmz = s12 * (four * (rz[k] + eoz) + t1 * (epz - eoz) + t2 * (eqz - eoz))
         wd = whole * dc
         fx += wd * anx[k] + pf * nx_[k]
         fy += wd * any_[k] + pf * ny_[k]
@@ -829,6 +855,75 @@ def _band_block(band, start, stop, depth32, still, base, upx, upy, upz):
         k6 += whole * m6[k]
         k7 += whole * m7[k]
         k8 += whole * m8[k]
+    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8
+
+
+@njit(cache=True, inline='always')
+def _depth_bounds(depth, radius, start, count):
+    """(min of d - r, max of d + r) over ``count`` rows: a row's corners lie within its radius
+    r of its centroid, so on the plane level at the centroid depth d they are all wet when
+    d - r > 0 and all dry when d + r < 0."""
+    lo = np.float32(np.inf)
+    hi = np.float32(-np.inf)
+    for k in range(count):
+        lo = min(lo, depth[k] - radius[start + k])
+        hi = max(hi, depth[k] + radius[start + k])
+    return lo, hi
+
+
+@njit(cache=True, inline='always')
+def _wavy_band(table, verts, start, stop, depth, base, upx, upy, upz, one):
+    """The level waterline over band rows [start, stop) on waves at their float32 depths
+    ``depth`` (from index 0), :data:`SUB_BLOCK` rows at a time: a sub-block whose rows are all
+    dry (:func:`_depth_bounds`) adds nothing, one whose rows are all wet adds whole triangles
+    (the centroid sums, and its level moments as a difference of the prefix sums), the others
+    are clipped (:func:`_band_block`).  Returns the 16 sums of :func:`_band_block`."""
+    fx = fy = fz = mx = my = mz = wet = 0.0
+    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+    radius = table[F_RADIUS]
+    for sub in range(start, stop, SUB_BLOCK):
+        end = min(sub + SUB_BLOCK, stop)
+        rows = depth[sub - start:end - start]
+        lo, hi = _depth_bounds(rows, radius, sub, end - sub)
+        if hi < 0.0:
+            continue
+        if lo > 0.0:
+            b = _centroid_block(table, sub, end, False, rows)
+            fx += b[0]
+            fy += b[1]
+            fz += b[2]
+            mx += b[3]
+            my += b[4]
+            mz += b[5]
+            wet += b[6]
+            m = V_LEVEL_MOMENT_SUM
+            k0 += verts[end - 1, m] - (verts[sub - 1, m] if sub > 0 else 0.0)
+            k1 += verts[end - 1, m + 1] - (verts[sub - 1, m + 1] if sub > 0 else 0.0)
+            k2 += verts[end - 1, m + 2] - (verts[sub - 1, m + 2] if sub > 0 else 0.0)
+            k3 += verts[end - 1, m + 3] - (verts[sub - 1, m + 3] if sub > 0 else 0.0)
+            k4 += verts[end - 1, m + 4] - (verts[sub - 1, m + 4] if sub > 0 else 0.0)
+            k5 += verts[end - 1, m + 5] - (verts[sub - 1, m + 5] if sub > 0 else 0.0)
+            k6 += verts[end - 1, m + 6] - (verts[sub - 1, m + 6] if sub > 0 else 0.0)
+            k7 += verts[end - 1, m + 7] - (verts[sub - 1, m + 7] if sub > 0 else 0.0)
+            k8 += verts[end - 1, m + 8] - (verts[sub - 1, m + 8] if sub > 0 else 0.0)
+            continue
+        c = _band_block(table, SINGLE_FIELDS, sub, end, rows, False, base, upx, upy, upz, one)
+        fx += c[0]
+        fy += c[1]
+        fz += c[2]
+        mx += c[3]
+        my += c[4]
+        mz += c[5]
+        wet += c[6]
+        k0 += c[7]
+        k1 += c[8]
+        k2 += c[9]
+        k3 += c[10]
+        k4 += c[11]
+        k5 += c[12]
+        k6 += c[13]
+        k7 += c[14]
+        k8 += c[15]
     return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8
 
 
@@ -910,9 +1005,9 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
         _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx, last_j,
                       last_i, flat, scratch, cells)
         if level:
-            b = _centroid_block(table, start, stop, False, scratch)
+            b = _centroid_block(table, start, stop, False, scratch[_DEPTH])
         else:
-            b = _centroid_block(table, start, stop, True, scratch)
+            b = _centroid_block(table, start, stop, True, scratch[_DEPTH])
         fx += b[0]
         fy += b[1]
         fz += b[2]
@@ -932,14 +1027,20 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
         k7 = verts[last, V_LEVEL_MOMENT_SUM + 7]
         k8 = verts[last, V_LEVEL_MOMENT_SUM + 8]
     still = sea - pz
+    up32x = np.float32(upx)
+    up32y = np.float32(upy)
+    up32z = np.float32(upz)
+    one32 = np.float32(1.0)
     for start in range(first, n_tri, BLOCK):
         stop = min(start + BLOCK, n_tri)
         if flat:                        # still water: the depths in float64 in the pass
-            c = _band_block(band, start, stop, scratch[_DEPTH], True, still, upx, upy, upz)
+            c = _band_block(band, BAND_FIELDS, start, stop, scratch[_DEPTH], True, still, upx,
+                            upy, upz, 1.0)
         else:
             _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx,
                           last_j, last_i, flat, scratch, cells)
-            c = _band_block(band, start, stop, scratch[_DEPTH], False, still, upx, upy, upz)
+            c = _wavy_band(table, verts, start, stop, scratch[_DEPTH], base, up32x, up32y,
+                           up32z, one32)
         fx += c[0]
         fy += c[1]
         fz += c[2]
