@@ -26,6 +26,11 @@ path), for ``builtin:torus`` and
 - ``hydrodynamics.froude_krylov`` nonlinear against linear on the cargo (linear model): the
   whole step per frame with each, side by side in interleaved rounds, their ratio and the
   depth levels' FFTs (:func:`_froude_krylov_cost`);
+- a fleet of two ships on one sea in one process (:class:`ship_sim.dynamics.fleet.Fleet`,
+  the default float32 sums): wall time per fleet frame on one thread and on the team of two,
+  alternately, from a small frame (few sub-steps) to the cargo at the thesis' settings, and
+  whether the team runs there by default (:func:`_fleet_rows`; the measured threshold
+  :data:`~ship_sim.dynamics.fleet.PAYING_EVALUATIONS`);
 - ``solver.precision`` float32 against float64, timed alternately, for the centroid rule and
   the level waterline (on the mild sea and in still water): the ratio, triangle evaluations
   per second and the whole step's real-time factor (:func:`_precision_rows`; targets torus
@@ -44,6 +49,7 @@ from scipy.spatial.transform import Rotation
 
 from ship_sim.config import Config
 from ship_sim.dynamics import integrators
+from ship_sim.dynamics.fleet import Fleet, frame_evaluations, PAYING_EVALUATIONS
 from ship_sim.dynamics.simulation import Simulation
 from ship_sim.hull.loading import load_hull
 from ship_sim.ocean.surface import OceanSurface
@@ -452,6 +458,53 @@ def _precision_rows(config: Config, quick: bool) -> None:
         print(line)
 
 
+#: (hull, solver changes) of the fleet rows: from a frame too small for threads to the cargo.
+FLEET_CASES = (('builtin:torus', {'solver.substeps': 4, 'solver.method': 'leapfrog'}),
+               ('builtin:box', {'solver.substeps': 10, 'solver.method': 'leapfrog'}),
+               ('builtin:torus', {'solver.substeps': 25}),
+               ('builtin:torus', {}),
+               ('builtin:cargo', {}))
+
+
+def _fleet_rows(config: Config, quick: bool) -> None:
+    """Two ships on one sea, one thread against the team of two, wall time per fleet frame
+    (best of 3 alternating rounds)."""
+    print('fleet of two ships on one sea in one process (float32 sums; wall ms per fleet frame, '
+          'best of 3 alternating rounds; evaluations: triangles x force passes per ship '
+          'and frame):')
+    print(f"{'hull':<15}{'substeps':>9}{'evaluations':>12}{'1 thread':>9}{'2 threads':>10}"
+          f"{'speed-up':>9}  team by default")
+    for mesh, solver in FLEET_CASES:
+        cfg = config.replace({**THESIS, 'solver.precision': 'float32', 'ship.mesh': mesh,
+                              **solver})
+        ships = [Simulation(cfg.replace({'ship.initial_position': [80.0 * k, 0.0, 0.0]}))
+                 for k in range(2)]
+        evaluations = frame_evaluations(ships[0])
+        frames = max(2, int((2e7 if quick else 1e8) / (2 * evaluations + 2e5)))
+        teams = {1: Fleet(ships, threads=1), 2: Fleet(ships, threads=2, paying=0)}
+        best = {1: np.inf, 2: np.inf}
+        try:
+            for threads in (1, 2):
+                teams[threads].step(1)                     # compile, first grids
+            for _ in range(3):
+                for threads, fleet in teams.items():
+                    begin = time.perf_counter()
+                    fleet.step(frames)
+                    best[threads] = min(best[threads],
+                                        (time.perf_counter() - begin) / frames)
+            default = Fleet(ships, threads=2)
+            runs = default.parallel
+            default.close()
+        finally:
+            for fleet in teams.values():
+                fleet.close()
+        print(f"{mesh:<15}{cfg['solver.substeps']:>9d}{evaluations:>12d}"
+              f'{1e3 * best[1]:>9.2f}{1e3 * best[2]:>10.2f}{best[1] / best[2]:>9.2f}  '
+              + ('yes' if runs else 'no'))
+    print(f'(the team runs by default from {PAYING_EVALUATIONS:,} evaluations per ship and '
+          'frame: ship_sim/dynamics/fleet.py)')
+
+
 def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
     """Print the dynamics measurements (see the module docstring)."""
     quick = bool(getattr(args, 'quick', False))
@@ -487,6 +540,7 @@ def run(config: Config, args: Optional[argparse.Namespace] = None) -> None:
           'centroid rule on the cargo hull; corners: the surface sampled at every corner; '
           'ocean f32/f64: ocean.precision)')
     _precision_rows(config, quick)
+    _fleet_rows(config, quick)
     for row in rows:
         target = TARGETS[row['mesh']]
         print(f"{row['mesh']}: real time x{row['rtf']:.2f} whole step "

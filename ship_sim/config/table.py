@@ -204,6 +204,11 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        "'level' waterline; still water's fully wet rows in float64 closed form; the rigid "
        "state stays float64); 'float64': every sum in float64 (the thesis).",
        choices=SOLVER_PRECISIONS),
+    _p('solver.threads', INTEGER, 0,
+       'Threads a fleet of ships in one process is stepped on (ship_sim/dynamics/fleet.py: '
+       'ships in parallel, each frame one compiled call per ship); 0 = one per core. Used '
+       "only when every ship's frame has enough work to pay for the hand-over; a single "
+       'ship always runs on one thread.', '', minimum=0, maximum=256),
 
     # --- PID controller (thesis 2.5, 3.4, 4.3) -------------------------------------------------
     _p('pid.enabled', BOOL, False, 'Apply the PID force (2.24) to the centre of mass.'),
