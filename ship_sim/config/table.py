@@ -206,7 +206,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
        choices=SOLVER_PRECISIONS),
     _p('solver.threads', INTEGER, 0,
        'Threads a fleet of ships in one process is stepped on (ship_sim/dynamics/fleet.py: '
-       'ships in parallel, each frame one compiled call per ship); 0 = one per core. Used '
+       'ships in parallel, each frame one compiled call per ship; read when the Fleet is '
+       'made); 0 = one per core. Used '
        "only when every ship's frame has enough work to pay for the hand-over; a single "
        'ship always runs on one thread.', '', minimum=0, maximum=256),
 
