@@ -859,6 +859,29 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
 
 
 @njit(cache=True, inline='always')
+def _plus16(a, b):
+    """The 16 sums of :func:`_band_block`, added element by element (in float64)."""
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5],
+            a[6] + b[6], a[7] + b[7], a[8] + b[8], a[9] + b[9], a[10] + b[10], a[11] + b[11],
+            a[12] + b[12], a[13] + b[13], a[14] + b[14], a[15] + b[15])
+
+
+@njit(cache=True, inline='always')
+def _level_moments(verts, start, stop):
+    """The level moments [n]x M summed over rows [start, stop): a difference of the prefix
+    sums ``V_LEVEL_MOMENT_SUM`` (float64)."""
+    m = V_LEVEL_MOMENT_SUM
+    last = verts[stop - 1]
+    first = verts[max(start - 1, 0)]
+    w = 1.0 if start > 0 else 0.0                   # rows from 0: the prefix sum itself
+    return (last[m] - w * first[m], last[m + 1] - w * first[m + 1],
+            last[m + 2] - w * first[m + 2], last[m + 3] - w * first[m + 3],
+            last[m + 4] - w * first[m + 4], last[m + 5] - w * first[m + 5],
+            last[m + 6] - w * first[m + 6], last[m + 7] - w * first[m + 7],
+            last[m + 8] - w * first[m + 8])
+
+
+@njit(cache=True, inline='always')
 def _depth_bounds(depth, radius, start, count):
     """(min of d - r, max of d + r) over ``count`` rows: a row's corners lie within its radius
     r of its centroid, so on the plane level at the centroid depth d they are all wet when
@@ -878,8 +901,7 @@ def _wavy_band(table, verts, start, stop, depth, base, upx, upy, upz, one):
     dry (:func:`_depth_bounds`) adds nothing, one whose rows are all wet adds whole triangles
     (the centroid sums, and its level moments as a difference of the prefix sums), the others
     are clipped (:func:`_band_block`).  Returns the 16 sums of :func:`_band_block`."""
-    fx = fy = fz = mx = my = mz = wet = 0.0
-    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+    total = (0.0,) * 16
     radius = table[F_RADIUS]
     for sub in range(start, stop, SUB_BLOCK):
         end = min(sub + SUB_BLOCK, stop)
@@ -888,43 +910,12 @@ def _wavy_band(table, verts, start, stop, depth, base, upx, upy, upz, one):
         if hi < 0.0:
             continue
         if lo > 0.0:
-            b = _centroid_block(table, sub, end, False, rows)
-            fx += b[0]
-            fy += b[1]
-            fz += b[2]
-            mx += b[3]
-            my += b[4]
-            mz += b[5]
-            wet += b[6]
-            m = V_LEVEL_MOMENT_SUM
-            k0 += verts[end - 1, m] - (verts[sub - 1, m] if sub > 0 else 0.0)
-            k1 += verts[end - 1, m + 1] - (verts[sub - 1, m + 1] if sub > 0 else 0.0)
-            k2 += verts[end - 1, m + 2] - (verts[sub - 1, m + 2] if sub > 0 else 0.0)
-            k3 += verts[end - 1, m + 3] - (verts[sub - 1, m + 3] if sub > 0 else 0.0)
-            k4 += verts[end - 1, m + 4] - (verts[sub - 1, m + 4] if sub > 0 else 0.0)
-            k5 += verts[end - 1, m + 5] - (verts[sub - 1, m + 5] if sub > 0 else 0.0)
-            k6 += verts[end - 1, m + 6] - (verts[sub - 1, m + 6] if sub > 0 else 0.0)
-            k7 += verts[end - 1, m + 7] - (verts[sub - 1, m + 7] if sub > 0 else 0.0)
-            k8 += verts[end - 1, m + 8] - (verts[sub - 1, m + 8] if sub > 0 else 0.0)
+            total = _plus16(total, _centroid_block(table, sub, end, False, rows)
+                            + _level_moments(verts, sub, end))
             continue
-        c = _band_block(table, SINGLE_FIELDS, sub, end, rows, False, base, upx, upy, upz, one)
-        fx += c[0]
-        fy += c[1]
-        fz += c[2]
-        mx += c[3]
-        my += c[4]
-        mz += c[5]
-        wet += c[6]
-        k0 += c[7]
-        k1 += c[8]
-        k2 += c[9]
-        k3 += c[10]
-        k4 += c[11]
-        k5 += c[12]
-        k6 += c[13]
-        k7 += c[14]
-        k8 += c[15]
-    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8
+        total = _plus16(total, _band_block(table, SINGLE_FIELDS, sub, end, rows, False, base,
+                                           upx, upy, upz, one))
+    return total
 
 
 @njit(cache=True, inline='always')
@@ -1031,6 +1022,7 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
     up32y = np.float32(upy)
     up32z = np.float32(upz)
     one32 = np.float32(1.0)
+    total = (fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8)
     for start in range(first, n_tri, BLOCK):
         stop = min(start + BLOCK, n_tri)
         if flat:                        # still water: the depths in float64 in the pass
@@ -1041,22 +1033,8 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
                           last_j, last_i, flat, scratch, cells)
             c = _wavy_band(table, verts, start, stop, scratch[_DEPTH], base, up32x, up32y,
                            up32z, one32)
-        fx += c[0]
-        fy += c[1]
-        fz += c[2]
-        mx += c[3]
-        my += c[4]
-        mz += c[5]
-        wet += c[6]
-        k0 += c[7]
-        k1 += c[8]
-        k2 += c[9]
-        k3 += c[10]
-        k4 += c[11]
-        k5 += c[12]
-        k6 += c[13]
-        k7 += c[14]
-        k8 += c[15]
+        total = _plus16(total, c)
+    fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8 = total
     rho_g = params[P_DENSITY] * params[P_GRAVITY]
     acc[L_FORCE] = -rho_g * fx
     acc[L_FORCE + 1] = -rho_g * fy
