@@ -31,8 +31,9 @@ from ship_sim.errors import ParameterError
 #: Triangle evaluations (triangles x force evaluations per frame) a ship's frame must have for
 #: the team to run: below it one thread is as fast.  Measured by ``ship-sim bench --suite
 #: dynamics`` on a 2-vCPU EPYC (docs/benchmarks.md, "Fleets in one process"), two ships on
-#: two threads against one: 3,200 evaluations 0.85x, 30,040 0.97x, 100,000 1.05x, the torus
-#: at the thesis' settings (400,000) 1.19x, the cargo (6.7 million) 1.81x.
+#: two threads against one: 3,200 evaluations 0.76-0.85x, 30,040 0.95-0.99x, 100,000
+#: 0.98-1.16x, the torus at the thesis' settings (400,000) 1.19-1.42x, the cargo (6.7
+#: million) 1.33-1.81x.
 PAYING_EVALUATIONS = 100_000
 
 
@@ -45,7 +46,7 @@ def frame_evaluations(simulation: Simulation) -> int:
 
 
 class _Team:
-    """``workers`` threads, each with its own inbox: job i of :meth:`run` goes to thread i, so
+    """``workers`` threads, each with its own inbox: job i of :meth:`start` goes to thread i, so
     a ship always runs on the same thread.  Daemon threads: a fleet never closed does not hold
     the interpreter at exit."""
 
