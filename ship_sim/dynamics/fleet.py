@@ -1,18 +1,17 @@
 """Ships of one process advanced together, frame by frame, on a persistent team of threads.
 
 A :class:`Fleet` steps several :class:`~ship_sim.dynamics.simulation.Simulation` objects in
-lock step: frame k of every ship, then frame k + 1.  Ships on the same sea share one ocean
-surface (:mod:`ship_sim.ocean.shared`), which computes each frame's grids once for all of
-them.  A ship's frame is one compiled call that releases the GIL
-(:func:`ship_sim.dynamics.kernel.advance_frame`), so ships run in parallel on the threads of
-a team that lives as long as the fleet (started once, not per frame): ``solver.threads``
-threads, 0 = one per core.  Threads pay only when a frame has enough work to hide the
-hand-over (a few tens of microseconds per ship and frame, and the GIL for the frame's Python
-part): the team runs only when every ship's frame has at least :data:`PAYING_EVALUATIONS`
-triangle evaluations (``ship-sim bench --suite dynamics`` prints the fleet side by side,
-one thread and the team).  Each ship's trajectory is the one it has alone, bit for bit,
-whatever the number of threads: ships only share the ocean's grids, which do not depend on
-which ship asked for them first.
+lock step: frame k of every ship, then frame k + 1. Ships on the same sea share one ocean
+surface (:mod:`ship_sim.ocean.shared`), which computes each frame's grids once for all of them.
+A ship's frame is one compiled call that releases the GIL
+(:func:`ship_sim.dynamics.kernel.advance_frame`), so ships run in parallel on the threads of a
+team that lives as long as the fleet (started once, not per frame): ``solver.threads`` threads,
+0 = one per core. Threads pay only when a frame has enough work to hide the hand-over and the
+frame's Python part (which holds the GIL): the team runs only when every ship's frame has at
+least :data:`PAYING_EVALUATIONS` triangle evaluations (``ship-sim bench --suite dynamics``
+prints the fleet side by side, one thread and the team). Each ship's trajectory is the one it
+has alone, bit for bit, whatever the number of threads: ships only share the ocean's grids,
+which do not depend on which ship asked for them first.
 
 A single ship is not split across threads: its force evaluations (hundreds per frame, tens of
 microseconds each) are too short for a hand-over between threads each time.

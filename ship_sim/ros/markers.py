@@ -79,8 +79,9 @@ def sea_corners(grid: np.ndarray, ocean: Any, center: Any, config: Mapping[str, 
     return mesh.vertices[corners], colors
 
 
-def _sea_message(points: np.ndarray, colors: np.ndarray, config: Mapping[str, Any],
-                 ns: str) -> Marker:
+def sea_message(points: np.ndarray, colors: np.ndarray, config: Mapping[str, Any],
+                ns: str) -> Marker:
+    """The sea marker of the corners :func:`sea_corners` returns, as a message."""
     marker = _triangle_list(ns, SEA_ID)
     marker.header.frame_id = config['frame_id']
     marker.color.a = 1.0
@@ -93,7 +94,7 @@ def sea_marker(grid: np.ndarray, ocean: Any, center: Any, config: Mapping[str, A
                ns: str) -> Marker:
     """The sea window of ``grid`` (heights incl. sea level) around ``center`` in ``frame_id``."""
     points, colors = sea_corners(grid, ocean, center, config)
-    return _sea_message(points, colors, config, ns)
+    return sea_message(points, colors, config, ns)
 
 
 def serialized_sea(corners: int, config: Mapping[str, Any], ns: str) -> SerializedMessage:
@@ -101,7 +102,7 @@ def serialized_sea(corners: int, config: Mapping[str, Any], ns: str) -> Serializ
     (:data:`STAMP`), ``points`` (corners, 3) float64 and ``colors`` (corners, 4) float32: what
     :func:`sea_corners` returns."""
     def build(blocks: Mapping[str, np.ndarray]) -> Marker:
-        return _stamped(_sea_message(blocks['points'], blocks['colors'], config, ns),
+        return _stamped(sea_message(blocks['points'], blocks['colors'], config, ns),
                         blocks['stamp'])
     return SerializedMessage(build, {'stamp': ((), STAMP), 'points': ((corners, 3), np.float64),
                                      'colors': ((corners, 4), np.float32)})

@@ -247,8 +247,7 @@ class Publishing:
         serialized = self._serialized('sea', (len(points), config['frame_id']), lambda: (
             markers.serialized_sea(len(points), config, ns)))
         if serialized is None:
-            marker = markers.sea_marker(self._grid(state.time), self._simulation.ocean,
-                                        state.position, config, ns)
+            marker = markers.sea_message(points, colors, config, ns)
             marker.header.stamp = header_stamp
             self._out['sea'].publish(marker)
             return

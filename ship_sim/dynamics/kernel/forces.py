@@ -587,8 +587,8 @@ BLOCK = 128
 BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA, B_LEVEL_MOMENT)
 SINGLE_FIELDS = (F_R, F_EDGE, F_N, F_AN, F_AM, F_AREA, F_LEVEL_MOMENT)
 #: Band rows classified together on waves (all dry: skipped; all wet: whole triangles; else
-#: clipped): on the cargo hull in the mild sea ~35 % of the band is not clipped at 32 rows
-#: (16 is slower: per-call overhead; 128 leaves only ~25 % unclipped).
+#: clipped).  32 from throw-away timings on the cargo in the mild sea: 16 was slower (the
+#: per-call overhead), 128 left fewer rows unclipped.
 SUB_BLOCK = 32
 #: Rows of the float32 scratch of a block: fractions ax, ay, depth.
 _AX, _AY, _DEPTH = 0, 1, 2
@@ -1006,17 +1006,8 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
         my += b[4]
         mz += b[5]
         wet += b[6]
-    if level and n_wet > 0:
-        last = n_wet - 1
-        k0 = verts[last, V_LEVEL_MOMENT_SUM]
-        k1 = verts[last, V_LEVEL_MOMENT_SUM + 1]
-        k2 = verts[last, V_LEVEL_MOMENT_SUM + 2]
-        k3 = verts[last, V_LEVEL_MOMENT_SUM + 3]
-        k4 = verts[last, V_LEVEL_MOMENT_SUM + 4]
-        k5 = verts[last, V_LEVEL_MOMENT_SUM + 5]
-        k6 = verts[last, V_LEVEL_MOMENT_SUM + 6]
-        k7 = verts[last, V_LEVEL_MOMENT_SUM + 7]
-        k8 = verts[last, V_LEVEL_MOMENT_SUM + 8]
+    if level and n_wet > 0:         # their [n]x M, summed in advance
+        k0, k1, k2, k3, k4, k5, k6, k7, k8 = _level_moments(verts, 0, n_wet)
     still = sea - pz
     up32x = np.float32(upx)
     up32y = np.float32(upy)
