@@ -187,7 +187,6 @@ SINGLE = Layout('single', 'F_', (
     Field('an', 3, 'A n, m^2'),
     Field('am', 3, 'A (r x n), m^3'),
     Field('area', 1, 'A, m^2'),
-    Field('radius', 1, 'max distance of a vertex from the centroid, m'),
     Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
     Field('edge', 9, 'corner k - centroid, k = 0, 1, 2, m (the level waterline on waves)'),
     Field('n', 3, 'unit normal'),
@@ -196,7 +195,6 @@ F_R = SINGLE.offset('r')
 F_AN = SINGLE.offset('an')
 F_AM = SINGLE.offset('am')
 F_AREA = SINGLE.offset('area')
-F_RADIUS = SINGLE.offset('radius')
 F_LEVEL_MOMENT = SINGLE.offset('level_moment')
 F_EDGE = SINGLE.offset('edge')
 F_N = SINGLE.offset('n')

@@ -133,10 +133,14 @@ def test_float32_load_agrees_with_float64_within_the_rounding_bound(mesh, method
         moments = np.abs(verts[:, kernel.VERTEX.span('level_moment')]).sum(axis=1)
         torque_tol += rho_g * block * EPS32 * np.sum(moments[near])
     if method == 'level' and sea == 'wavy':
-        # the float32 band pass sorts its sub-blocks into all dry (skipped), all wet (whole
-        # triangles) and the rest (clipped): each kind occurs in the box's load (the thin
-        # torus has no 32 band rows all wet)
+        # the float32 band pass sorts its sub-blocks by their corners' depths on each row's
+        # level plane into all dry (skipped), all wet (whole triangles) and the rest
+        # (clipped): each kind occurs in the box's load (the thin torus has no 32 band rows
+        # all wet)
         pz = state[kernel.S_POS + 2]
+        centroid = tri[:, kernel.TRIANGLE.span('r')]
+        corners = np.stack([depth - (verts[:, getattr(layout, f'V_CORNER{c}') + np.arange(3)]
+                                     - centroid) @ rot[2] for c in range(3)], axis=1)
         n_tri = forces.active_rows(tri, rot, pz, winfo[kernel.W_ZMAX], params,
                                    kernel.T_KEY_LOWEST)
         n_wet = forces.wet_rows(tri, verts, rot, pz, winfo[kernel.W_ZMIN], params, n_tri)
@@ -145,8 +149,8 @@ def test_float32_load_agrees_with_float64_within_the_rounding_bound(mesh, method
             stop = min(start + forces.BLOCK, n_tri)
             for sub in range(start, stop, forces.SUB_BLOCK):
                 rows = slice(sub, min(sub + forces.SUB_BLOCK, stop))
-                kinds.add('dry' if (depth + radius)[rows].max() < 0.0 else
-                          'wet' if (depth - radius)[rows].min() > 0.0 else 'cut')
+                kinds.add('dry' if corners[rows].max() <= 0.0 else
+                          'wet' if corners[rows].min() > 0.0 else 'cut')
         expected = {'dry', 'wet', 'cut'} if mesh == 'builtin:box' else {'dry', 'cut'}
         assert expected <= kinds, kinds
     force_err = np.abs(acc32[kernel.LOAD.span('force')] - acc64[kernel.LOAD.span('force')])

@@ -33,7 +33,7 @@ from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in
                                              setup_window, surface_height, window_height)
 from ship_sim.dynamics.layout import (B_AM, B_AN, B_AREA, B_EDGE, B_LEVEL_MOMENT, B_N, B_R,
                                       BAND_ROWS, F_AM, F_AN, F_AREA, F_EDGE, F_LEVEL_MOMENT, F_N,
-                                      F_R, F_RADIUS, HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL,
+                                      F_R, HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL,
                                       L_FORCE, L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
                                       M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
                                       P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX,
@@ -621,7 +621,6 @@ def precision_tables(tri, verts):
             for c in range(3):
                 table[F_EDGE + 3 * c + k, a] = band[B_EDGE + 3 * c + k, a]
         table[F_AREA, a] = tri[a, T_AREA]
-        table[F_RADIUS, a] = tri[a, T_RADIUS]
         band[B_AREA, a] = tri[a, T_AREA]
         for k in range(9):
             table[F_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
@@ -749,16 +748,19 @@ def _centroid_block(table, start, stop, clamp, depth):
 @njit(cache=True, inline='always')
 def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, one):
     """The level waterline over rows [start, stop) of the band, branch-free: each
-    row's corner depths d_k = d_c - up . (corner_k - centroid) on the plane level at its
-    centroid depth d_c (``still``, a constant at each call: d_c = base - up . r in float64;
-    else the float32 depth of phase 2a, ``depth32[k]``), then what :func:`corner_piece` does
-    with branches: the whole triangle when two or three corners are wet, plus (one wet) or
-    minus (two wet) the odd corner's piece.  Returns the 16 sums of :func:`_level_sums`.
+    row's corner depths d_k = d_c - up . e_k (e_k = corner_k - centroid) on the plane level
+    at its centroid depth d_c (``still``, a constant at each call: d_c = base - up . r in
+    float64; else the float32 depth of phase 2a, ``depth32[k]``), then what
+    :func:`corner_piece` does with branches: the whole triangle when two or three corners are
+    wet, plus (one wet) or minus (two wet) the odd corner's piece.  Returns the 7 sums of
+    :func:`_centroid_block` (fx, fy, fz, mx, my, mz, wet), the whole triangles' level moments
+    [n]x M already applied to ``up`` in the torque.
 
     ``band`` is the BAND table (float64, ``fields`` = :data:`BAND_FIELDS`) or the SINGLE one
     (float32, :data:`SINGLE_FIELDS`; waves only), and the pass runs in the arithmetic of
     ``one`` (and of ``base`` and ``up``): 1.0 or ``np.float32(1)``.  Every constant derives
-    from ``one``, so float32 arithmetic stays float32."""
+    from ``one``, so float32 arithmetic stays float32.  Seven accumulators (not 16) and
+    per-corner weights (not selected corners) keep the vectorised loop in the registers."""
     f_r, f_edge, f_n, f_an, f_am, f_area, f_moment = fields
     zero = one - one
     two = one + one
@@ -767,7 +769,6 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
     twelve = three * four
     half = one / two
     fx = fy = fz = mx = my = mz = wet = zero
-    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = zero
     rx = band[f_r, start:stop]
     ry = band[f_r + 1, start:stop]
     rz = band[f_r + 2, start:stop]
@@ -813,108 +814,119 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
         c2 = one if d2 > zero else zero
         count = c0 + c1 + c2
         whole = one if count > one + half else zero  # two or three wet corners
-        # the odd corner (the wet one of one, the dry one of two) to o, the others to p, q
+        # the odd corner o (the wet one of one, the dry one of two), the others p, q in order
         o0 = c0 != whole
         o1 = (c1 != whole) & (c0 == whole)
         do = d0 if o0 else (d1 if o1 else d2)
         dp = d1 if o0 else d0
         dq = d2 if (o0 | o1) else d1
-        eox = e0x[k] if o0 else (e1x[k] if o1 else e2x[k])
-        eoy = e0y[k] if o0 else (e1y[k] if o1 else e2y[k])
-        eoz = e0z[k] if o0 else (e1z[k] if o1 else e2z[k])
-        epx = e1x[k] if o0 else e0x[k]
-        epy = e1y[k] if o0 else e0y[k]
-        epz = e1z[k] if o0 else e0z[k]
-        eqx = e2x[k] if (o0 | o1) else e1x[k]
-        eqy = e2y[k] if (o0 | o1) else e1y[k]
-        eqz = e2z[k] if (o0 | o1) else e1z[k]
         cut = (count > half) & (count < two + half)
         sign = (one - two * whole) if cut else zero  # +1: one wet corner, -1: two
         t1 = do / ((do - dp) if cut else one)
         t2 = do / ((do - dq) if cut else one)
         piece = sign * t1 * t2 * area[k]              # signed area of the corner piece
         pf = piece * do / three                       # its int d dA
-        s12 = piece * do / twelve                     # int r d dA = s12 (4 v_o + t1 .. + t2 ..)
-        pmx = s12 * (four * (rx[k] + eox) + t1 * (epx - eox) + t2 * (eqx - eox))
-        pmy = s12 * (four * (ry[k] + eoy) + t1 * (epy - eoy) + t2 * (eqy - eoy))
-        pmz = s12 * (four * (rz[k] + eoz) + t1 * (epz - eoz) + t2 * (eqz - eoz))
+        # int r d dA = piece d_o / 12 (4 v_o + t1 (v_p - v_o) + t2 (v_q - v_o)) with v = r + e:
+        # corner weights w_o = 4 - t1 - t2, w_p = t1, w_q = t2 (sum 4)
+        wo = four - t1 - t2
+        w0 = wo if o0 else t1
+        w1 = t1 if o0 else (wo if o1 else t2)
+        w2 = t2 if (o0 | o1) else wo
+        s12 = piece * do / twelve
+        pmx = s12 * (four * rx[k] + w0 * e0x[k] + w1 * e1x[k] + w2 * e2x[k])
+        pmy = s12 * (four * ry[k] + w0 * e0y[k] + w1 * e1y[k] + w2 * e2y[k])
+        pmz = s12 * (four * rz[k] + w0 * e0z[k] + w1 * e1z[k] + w2 * e2z[k])
         wd = whole * dc
         fx += wd * anx[k] + pf * nx_[k]
         fy += wd * any_[k] + pf * ny_[k]
         fz += wd * anz[k] + pf * nz_[k]
-        mx += wd * amx[k] + (pmy * nz_[k] - pmz * ny_[k])
-        my += wd * amy[k] + (pmz * nx_[k] - pmx * nz_[k])
-        mz += wd * amz[k] + (pmx * ny_[k] - pmy * nx_[k])
+        # a whole triangle's torque d_c A (r x n) + [n]x M up (the level moments, 2.19 exact)
+        mx += (wd * amx[k] + whole * (m0[k] * upx + m1[k] * upy + m2[k] * upz)
+               + (pmy * nz_[k] - pmz * ny_[k]))
+        my += (wd * amy[k] + whole * (m3[k] * upx + m4[k] * upy + m5[k] * upz)
+               + (pmz * nx_[k] - pmx * nz_[k]))
+        mz += (wd * amz[k] + whole * (m6[k] * upx + m7[k] * upy + m8[k] * upz)
+               + (pmx * ny_[k] - pmy * nx_[k]))
         wet += whole * area[k] + piece
-        k0 += whole * m0[k]
-        k1 += whole * m1[k]
-        k2 += whole * m2[k]
-        k3 += whole * m3[k]
-        k4 += whole * m4[k]
-        k5 += whole * m5[k]
-        k6 += whole * m6[k]
-        k7 += whole * m7[k]
-        k8 += whole * m8[k]
-    return fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8
+    return fx, fy, fz, mx, my, mz, wet
 
 
 @njit(cache=True, inline='always')
-def _plus16(a, b):
-    """The 16 sums of :func:`_band_block`, added element by element (in float64)."""
+def _plus7(a, b):
+    """The 7 sums of :func:`_band_block`, added element by element (in float64)."""
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5],
-            a[6] + b[6], a[7] + b[7], a[8] + b[8], a[9] + b[9], a[10] + b[10], a[11] + b[11],
-            a[12] + b[12], a[13] + b[13], a[14] + b[14], a[15] + b[15])
+            a[6] + b[6])
 
 
 @njit(cache=True, inline='always')
-def _level_moments(verts, start, stop):
-    """The level moments [n]x M summed over rows [start, stop): a difference of the prefix
-    sums ``V_LEVEL_MOMENT_SUM`` (float64)."""
+def _level_torque(verts, start, stop, upx, upy, upz):
+    """The level moments' torque [n]x M up summed over whole triangles [start, stop): a
+    difference of the prefix sums ``V_LEVEL_MOMENT_SUM`` applied to ``up`` (float64)."""
     m = V_LEVEL_MOMENT_SUM
     last = verts[stop - 1]
     first = verts[max(start - 1, 0)]
     w = 1.0 if start > 0 else 0.0                   # rows from 0: the prefix sum itself
-    return (last[m] - w * first[m], last[m + 1] - w * first[m + 1],
-            last[m + 2] - w * first[m + 2], last[m + 3] - w * first[m + 3],
-            last[m + 4] - w * first[m + 4], last[m + 5] - w * first[m + 5],
-            last[m + 6] - w * first[m + 6], last[m + 7] - w * first[m + 7],
-            last[m + 8] - w * first[m + 8])
+    return ((last[m] - w * first[m]) * upx + (last[m + 1] - w * first[m + 1]) * upy
+            + (last[m + 2] - w * first[m + 2]) * upz,
+            (last[m + 3] - w * first[m + 3]) * upx + (last[m + 4] - w * first[m + 4]) * upy
+            + (last[m + 5] - w * first[m + 5]) * upz,
+            (last[m + 6] - w * first[m + 6]) * upx + (last[m + 7] - w * first[m + 7]) * upy
+            + (last[m + 8] - w * first[m + 8]) * upz)
 
 
 @njit(cache=True, inline='always')
-def _depth_bounds(depth, radius, start, count):
-    """(min of d - r, max of d + r) over ``count`` rows: a row's corners lie within its radius
-    r of its centroid, so on the plane level at the centroid depth d they are all wet when
-    d - r > 0 and all dry when d + r < 0."""
-    lo = np.float32(np.inf)
-    hi = np.float32(-np.inf)
+def _corner_counts(table, depth, start, count, upx, upy, upz):
+    """(rows all wet, rows all dry) among ``count`` rows from ``start`` at their centroid
+    depths ``depth`` (from index 0): the corner depths d_k = d_c - up . e_k on each row's
+    plane level at d_c, in the arithmetic of :func:`_band_block`.  Counted, not min/max
+    reduced: LLVM vectorises the sums (a min/max reduction needs 'no NaN' fast-math)."""
+    zero = np.float32(0.0)
+    one = np.float32(1.0)
+    wet = zero
+    dry = zero
+    stop = start + count
+    e0x = table[F_EDGE, start:stop]
+    e0y = table[F_EDGE + 1, start:stop]
+    e0z = table[F_EDGE + 2, start:stop]
+    e1x = table[F_EDGE + 3, start:stop]
+    e1y = table[F_EDGE + 4, start:stop]
+    e1z = table[F_EDGE + 5, start:stop]
+    e2x = table[F_EDGE + 6, start:stop]
+    e2y = table[F_EDGE + 7, start:stop]
+    e2z = table[F_EDGE + 8, start:stop]
     for k in range(count):
-        lo = min(lo, depth[k] - radius[start + k])
-        hi = max(hi, depth[k] + radius[start + k])
-    return lo, hi
+        dc = depth[k]
+        d0 = dc - (upx * e0x[k] + upy * e0y[k] + upz * e0z[k])
+        d1 = dc - (upx * e1x[k] + upy * e1y[k] + upz * e1z[k])
+        d2 = dc - (upx * e2x[k] + upy * e2y[k] + upz * e2z[k])
+        wet += one if (d0 > zero) & (d1 > zero) & (d2 > zero) else zero
+        dry += one if (d0 <= zero) & (d1 <= zero) & (d2 <= zero) else zero
+    return wet, dry
 
 
 @njit(cache=True, inline='always')
-def _wavy_band(table, verts, start, stop, depth, base, upx, upy, upz, one):
+def _wavy_band(table, verts, start, stop, depth, up, up32, one):
     """The level waterline over band rows [start, stop) on waves at their float32 depths
-    ``depth`` (from index 0), :data:`SUB_BLOCK` rows at a time: a sub-block whose rows are all
-    dry (:func:`_depth_bounds`) adds nothing, one whose rows are all wet adds whole triangles
-    (the centroid sums, and its level moments as a difference of the prefix sums), the others
-    are clipped (:func:`_band_block`).  Returns the 16 sums of :func:`_band_block`."""
-    total = (0.0,) * 16
-    radius = table[F_RADIUS]
+    ``depth`` (from index 0), :data:`SUB_BLOCK` rows at a time, classified by their corner depths
+    (:func:`_corner_counts`): a sub-block whose corners are all dry adds nothing, one whose
+    corners are all wet adds whole triangles (the centroid sums, and its level moments'
+    torque from the prefix sums at the float64 ``up``), the others are clipped
+    (:func:`_band_block`, float32 ``up32``).  Returns the 7 sums of :func:`_band_block`."""
+    total = (0.0,) * 7
+    upx, upy, upz = up32
     for sub in range(start, stop, SUB_BLOCK):
         end = min(sub + SUB_BLOCK, stop)
         rows = depth[sub - start:end - start]
-        lo, hi = _depth_bounds(rows, radius, sub, end - sub)
-        if hi < 0.0:
+        all_wet, all_dry = _corner_counts(table, rows, sub, end - sub, upx, upy, upz)
+        if all_dry == end - sub:
             continue
-        if lo > 0.0:
-            total = _plus16(total, _centroid_block(table, sub, end, False, rows)
-                            + _level_moments(verts, sub, end))
+        if all_wet == end - sub:
+            fx, fy, fz, mx, my, mz, wet = _centroid_block(table, sub, end, False, rows)
+            tx, ty, tz = _level_torque(verts, sub, end, up[0], up[1], up[2])
+            total = _plus7(total, (fx, fy, fz, mx + tx, my + ty, mz + tz, wet))
             continue
-        total = _plus16(total, _band_block(table, SINGLE_FIELDS, sub, end, rows, False, base,
-                                           upx, upy, upz, one))
+        total = _plus7(total, _band_block(table, SINGLE_FIELDS, sub, end, rows, False, one,
+                                          upx, upy, upz, one))
     return total
 
 
@@ -982,7 +994,6 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
     upy = rot[2, 1]
     upz = rot[2, 2]
     fx = fy = fz = mx = my = mz = wet = 0.0
-    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
     # the centroid rule over rows [0, n_tri); the level waterline: its closed forms over the
     # certainly wet rows [0, n_wet) (their [n]x M summed in advance), then rows [n_wet, n_tri)
     first = n_tri if not level else n_wet
@@ -1006,14 +1017,16 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
         my += b[4]
         mz += b[5]
         wet += b[6]
-    if level and n_wet > 0:         # their [n]x M, summed in advance
-        k0, k1, k2, k3, k4, k5, k6, k7, k8 = _level_moments(verts, 0, n_wet)
+    if level and n_wet > 0:         # their [n]x M, summed in advance, times up
+        tx, ty, tz = _level_torque(verts, 0, n_wet, upx, upy, upz)
+        mx += tx
+        my += ty
+        mz += tz
     still = sea - pz
-    up32x = np.float32(upx)
-    up32y = np.float32(upy)
-    up32z = np.float32(upz)
+    up = (upx, upy, upz)
+    up32 = (np.float32(upx), np.float32(upy), np.float32(upz))
     one32 = np.float32(1.0)
-    total = (fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8)
+    total = (fx, fy, fz, mx, my, mz, wet)
     for start in range(first, n_tri, BLOCK):
         stop = min(start + BLOCK, n_tri)
         if flat:                        # still water: the depths in float64 in the pass
@@ -1022,17 +1035,16 @@ def single_body(table, win32, scratch, cells, band, tri, verts, rot, px, py, pz,
         else:
             _block_depths(table, win32, start, stop, rot32, u0, v0, base, inv_cell32, nx,
                           last_j, last_i, flat, scratch, cells)
-            c = _wavy_band(table, verts, start, stop, scratch[_DEPTH], base, up32x, up32y,
-                           up32z, one32)
-        total = _plus16(total, c)
-    fx, fy, fz, mx, my, mz, wet, k0, k1, k2, k3, k4, k5, k6, k7, k8 = total
+            c = _wavy_band(table, verts, start, stop, scratch[_DEPTH], up, up32, one32)
+        total = _plus7(total, c)
+    fx, fy, fz, mx, my, mz, wet = total
     rho_g = params[P_DENSITY] * params[P_GRAVITY]
     acc[L_FORCE] = -rho_g * fx
     acc[L_FORCE + 1] = -rho_g * fy
     acc[L_FORCE + 2] = -rho_g * fz
-    acc[L_TORQUE] = -rho_g * (mx + k0 * upx + k1 * upy + k2 * upz)
-    acc[L_TORQUE + 1] = -rho_g * (my + k3 * upx + k4 * upy + k5 * upz)
-    acc[L_TORQUE + 2] = -rho_g * (mz + k6 * upx + k7 * upy + k8 * upz)
+    acc[L_TORQUE] = -rho_g * mx
+    acc[L_TORQUE + 1] = -rho_g * my
+    acc[L_TORQUE + 2] = -rho_g * mz
     acc[L_WET_AREA] = wet
     return True
 
