@@ -69,6 +69,7 @@ CHUNKS = 4
 SPEEDUP_TARGET = 30.0
 #: Waterline clipping (level) against the centroid rule on the cargo hull (issue 10).
 CLIPPED_TARGET = 1.3
+CLIPPED_HULL = 'builtin:cargo'
 #: solver.precision float32 (issue 10): whole-step real time, triangle evaluations/s.
 PRECISION_TARGETS = {'builtin:torus': 30.0, 'builtin:cargo': 3.0}
 EVALUATIONS_TARGET = 4e8
@@ -452,8 +453,11 @@ def _precision_rows(config: Config, quick: bool) -> None:
                              f'{rate:.3g} evaluations/s (target {EVALUATIONS_TARGET:g}: '
                              f"{'met' if rate >= EVALUATIONS_TARGET else 'NOT met'})")
         ratio = kernel_ms['level'][1] / kernel_ms['centroid'][1]
+        verdict = f'on {CLIPPED_HULL} only'
+        if mesh == CLIPPED_HULL:
+            verdict = 'met' if ratio <= CLIPPED_TARGET else 'NOT met'
         lines.append(f'{mesh}: float32 level waterline / centroid rule x{ratio:.2f} (target <= '
-                     f"{CLIPPED_TARGET:g}: {'met' if ratio <= CLIPPED_TARGET else 'NOT met'})")
+                     f'{CLIPPED_TARGET:g}: {verdict})')
     for line in lines:
         print(line)
 
