@@ -840,7 +840,8 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
         fx += wd * anx[k] + pf * nx_[k]
         fy += wd * any_[k] + pf * ny_[k]
         fz += wd * anz[k] + pf * nz_[k]
-        # a whole triangle's torque d_c A (r x n) + [n]x M up (the level moments, 2.19 exact)
+        # a whole triangle's torque: d_c A (r x n) plus [n]x M up, the level moments (the
+        # depth's slope across the triangle)
         mx += (wd * amx[k] + whole * (m0[k] * upx + m1[k] * upy + m2[k] * upz)
                + (pmy * nz_[k] - pmz * ny_[k]))
         my += (wd * amy[k] + whole * (m3[k] * upx + m4[k] * upy + m5[k] * upz)
