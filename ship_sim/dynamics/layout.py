@@ -187,7 +187,6 @@ SINGLE = Layout('single', 'F_', (
     Field('an', 3, 'A n, m^2'),
     Field('am', 3, 'A (r x n), m^3'),
     Field('area', 1, 'A, m^2'),
-    Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
     Field('edge', 9, 'corner k - centroid, k = 0, 1, 2, m (the level waterline on waves)'),
     Field('n', 3, 'unit normal'),
 ))
@@ -195,7 +194,6 @@ F_R = SINGLE.offset('r')
 F_AN = SINGLE.offset('an')
 F_AM = SINGLE.offset('am')
 F_AREA = SINGLE.offset('area')
-F_LEVEL_MOMENT = SINGLE.offset('level_moment')
 F_EDGE = SINGLE.offset('edge')
 F_N = SINGLE.offset('n')
 SINGLE_ROWS = SINGLE.size
@@ -210,7 +208,6 @@ BAND = Layout('band', 'B_', (
     Field('an', 3, 'A n, m^2'),
     Field('am', 3, 'A (r x n), m^3'),
     Field('area', 1, 'A, m^2'),
-    Field('level_moment', 9, '[n]x M of the level waterline, row-major, m^4'),
 ))
 B_R = BAND.offset('r')
 B_EDGE = BAND.offset('edge')
@@ -218,7 +215,6 @@ B_N = BAND.offset('n')
 B_AN = BAND.offset('an')
 B_AM = BAND.offset('am')
 B_AREA = BAND.offset('area')
-B_LEVEL_MOMENT = BAND.offset('level_moment')
 BAND_ROWS = BAND.size
 
 # --- parameter vector -----------------------------------------------------------------------

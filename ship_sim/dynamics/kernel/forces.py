@@ -31,16 +31,15 @@ import numpy as np
 from ship_sim.dynamics.kernel.rigid import state_matrix
 from ship_sim.dynamics.kernel.window import (fill_window, hermite_basis, hull_in_window,
                                              setup_window, surface_height, window_height)
-from ship_sim.dynamics.layout import (B_AM, B_AN, B_AREA, B_EDGE, B_LEVEL_MOMENT, B_N, B_R,
-                                      BAND_ROWS, F_AM, F_AN, F_AREA, F_EDGE, F_LEVEL_MOMENT, F_N,
-                                      F_R, HYDRO_CENTROID, HYDRO_CLIPPED, HYDRO_LEVEL,
-                                      L_FORCE, L_TORQUE, L_WET_AREA, LOAD_SIZE, M_FLAT, M_HYDRO,
-                                      M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA, P_CELL,
-                                      P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP, P_ZMAX,
-                                      PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS, T_AM, T_AN,
-                                      T_AREA, T_KEY_CENTROID, T_KEY_LOWEST, T_N, T_R, T_RADIUS,
-                                      V_AM_R_SUM, V_AM_SUM, V_AN_R_SUM, V_AN_SUM, V_AREA_SUM,
-                                      V_CORNER0, V_CORNER1, V_CORNER2, V_LEVEL_MOMENT,
+from ship_sim.dynamics.layout import (B_AM, B_AN, B_AREA, B_EDGE, B_N, B_R, BAND_ROWS, F_AM, F_AN,
+                                      F_AREA, F_EDGE, F_N, F_R, HYDRO_CENTROID, HYDRO_CLIPPED,
+                                      HYDRO_LEVEL, L_FORCE, L_TORQUE, L_WET_AREA, LOAD_SIZE,
+                                      M_FLAT, M_HYDRO, M_PRECISION, O_FORCE, O_TORQUE, O_WET_AREA,
+                                      P_CELL, P_DENSITY, P_GRAVITY, P_REACH, P_SEA_LEVEL, P_UP,
+                                      P_ZMAX, PRECISION_FLOAT32, S_POS, S_TIME, SINGLE_ROWS, T_AM,
+                                      T_AN, T_AREA, T_KEY_CENTROID, T_KEY_LOWEST, T_N, T_R,
+                                      T_RADIUS, V_AM_R_SUM, V_AM_SUM, V_AN_R_SUM, V_AN_SUM,
+                                      V_AREA_SUM, V_CORNER0, V_CORNER1, V_CORNER2, V_LEVEL_MOMENT,
                                       V_LEVEL_MOMENT_SUM, V_RADIUS_PREFIX, W_I0, W_J0, W_NX, W_NY,
                                       W_USE, W_ZMAX, W_ZMIN, WIN_INFO_SIZE)
 from ship_sim.geometry.rotation import rotate
@@ -584,12 +583,13 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 BLOCK = 128
 #: The level waterline's fields (centroid, edges, normal, A n, A r x n, A, moments) in the
 #: BAND and SINGLE tables, for :func:`_band_block`.
-BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA, B_LEVEL_MOMENT)
-SINGLE_FIELDS = (F_R, F_EDGE, F_N, F_AN, F_AM, F_AREA, F_LEVEL_MOMENT)
+BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA)
+SINGLE_FIELDS = (F_R, F_EDGE, F_N, F_AN, F_AM, F_AREA)
 #: Band rows classified together on waves (all dry: skipped; all wet: whole triangles; else
-#: clipped).  32 from throw-away timings on the cargo in the mild sea: 16 was slower (the
-#: per-call overhead), 128 left fewer rows unclipped.
-SUB_BLOCK = 32
+#: clipped).  64 from throw-away interleaved timings of one force evaluation (cargo, torus and
+#: box in a mild sea): 32 was 3-10 % slower (the per-call overhead), 128 the same on the cargo
+#: and torus and 5 % slower on the box.
+SUB_BLOCK = 64
 #: Rows of the float32 scratch of a block: fractions ax, ay, depth.
 _AX, _AY, _DEPTH = 0, 1, 2
 #: Rows of the int32 scratch of a block: window cell.
@@ -622,9 +622,6 @@ def precision_tables(tri, verts):
                 table[F_EDGE + 3 * c + k, a] = band[B_EDGE + 3 * c + k, a]
         table[F_AREA, a] = tri[a, T_AREA]
         band[B_AREA, a] = tri[a, T_AREA]
-        for k in range(9):
-            table[F_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
-            band[B_LEVEL_MOMENT + k, a] = verts[a, V_LEVEL_MOMENT + k]
     return table, band
 
 
@@ -753,21 +750,22 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
     float64; else the float32 depth of phase 2a, ``depth32[k]``), then what
     :func:`corner_piece` does with branches: the whole triangle when two or three corners are
     wet, plus (one wet) or minus (two wet) the odd corner's piece.  Returns the 7 sums of
-    :func:`_centroid_block` (fx, fy, fz, mx, my, mz, wet), the whole triangles' level moments
-    [n]x M already applied to ``up`` in the torque.
+    :func:`_centroid_block` (fx, fy, fz, mx, my, mz, wet); a whole triangle's level moment
+    [n]x M up is formed from its edges and their heights up . e_k (no stored moments), so
+    every integral of the row is one weighted sum of its three edges crossed with n.
 
     ``band`` is the BAND table (float64, ``fields`` = :data:`BAND_FIELDS`) or the SINGLE one
     (float32, :data:`SINGLE_FIELDS`; waves only), and the pass runs in the arithmetic of
     ``one`` (and of ``base`` and ``up``): 1.0 or ``np.float32(1)``.  Every constant derives
-    from ``one``, so float32 arithmetic stays float32.  Seven accumulators (not 16) and
-    per-corner weights (not selected corners) keep the vectorised loop in the registers."""
-    f_r, f_edge, f_n, f_an, f_am, f_area, f_moment = fields
+    from ``one``, so float32 arithmetic stays float32.  Seven accumulators, 19 fields read
+    and per-corner weights (not selected corners) keep the vectorised loop lean."""
+    f_r, f_edge, f_n, f_an, f_am, f_area = fields
     zero = one - one
     two = one + one
     three = two + one
     four = two + two
-    twelve = three * four
     half = one / two
+    twelve = four * (two + one)
     fx = fy = fz = mx = my = mz = wet = zero
     rx = band[f_r, start:stop]
     ry = band[f_r + 1, start:stop]
@@ -791,24 +789,17 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
     amy = band[f_am + 1, start:stop]
     amz = band[f_am + 2, start:stop]
     area = band[f_area, start:stop]
-    m = f_moment
-    m0 = band[m, start:stop]
-    m1 = band[m + 1, start:stop]
-    m2 = band[m + 2, start:stop]
-    m3 = band[m + 3, start:stop]
-    m4 = band[m + 4, start:stop]
-    m5 = band[m + 5, start:stop]
-    m6 = band[m + 6, start:stop]
-    m7 = band[m + 7, start:stop]
-    m8 = band[m + 8, start:stop]
     for k in range(stop - start):
         if still:
             dc = base - (upx * rx[k] + upy * ry[k] + upz * rz[k])
         else:
             dc = one * depth32[k]
-        d0 = dc - (upx * e0x[k] + upy * e0y[k] + upz * e0z[k])
-        d1 = dc - (upx * e1x[k] + upy * e1y[k] + upz * e1z[k])
-        d2 = dc - (upx * e2x[k] + upy * e2y[k] + upz * e2z[k])
+        u0 = upx * e0x[k] + upy * e0y[k] + upz * e0z[k]     # up . e_k
+        u1 = upx * e1x[k] + upy * e1y[k] + upz * e1z[k]
+        u2 = upx * e2x[k] + upy * e2y[k] + upz * e2z[k]
+        d0 = dc - u0
+        d1 = dc - u1
+        d2 = dc - u2
         c0 = one if d0 > zero else zero
         c1 = one if d1 > zero else zero
         c2 = one if d2 > zero else zero
@@ -824,31 +815,34 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
         sign = (one - two * whole) if cut else zero  # +1: one wet corner, -1: two
         t1 = do / ((do - dp) if cut else one)
         t2 = do / ((do - dq) if cut else one)
-        piece = sign * t1 * t2 * area[k]              # signed area of the corner piece
-        pf = piece * do / three                       # its int d dA
-        # int r d dA = piece d_o / 12 (4 v_o + t1 (v_p - v_o) + t2 (v_q - v_o)) with v = r + e:
-        # corner weights w_o = 4 - t1 - t2, w_p = t1, w_q = t2 (sum 4)
+        # the corner piece: signed fraction of the area, int d dA = A frac d_o / 3 and
+        # int r d dA = A frac d_o / 12 (4 v_o + t1 (v_p - v_o) + t2 (v_q - v_o)), v = r + e;
+        # its r-part 4 r, crossed with n, is (4 / A) A (r x n): the piece loads g A n and
+        # g A (r x n) + (A g / 4) q x n, g = frac d_o / 3, q = sum_k w_k e_k with the corner
+        # weights w_o = 4 - t1 - t2, w_p = t1, w_q = t2
+        frac = sign * t1 * t2
+        g = frac * do / three
         wo = four - t1 - t2
         w0 = wo if o0 else t1
         w1 = t1 if o0 else (wo if o1 else t2)
         w2 = t2 if (o0 | o1) else wo
-        s12 = piece * do / twelve
-        pmx = s12 * (four * rx[k] + w0 * e0x[k] + w1 * e1x[k] + w2 * e2x[k])
-        pmy = s12 * (four * ry[k] + w0 * e0y[k] + w1 * e1y[k] + w2 * e2y[k])
-        pmz = s12 * (four * rz[k] + w0 * e0z[k] + w1 * e1z[k] + w2 * e2z[k])
-        wd = whole * dc
-        fx += wd * anx[k] + pf * nx_[k]
-        fy += wd * any_[k] + pf * ny_[k]
-        fz += wd * anz[k] + pf * nz_[k]
-        # a whole triangle's torque: d_c A (r x n) plus [n]x M up, the level moments (the
-        # depth's slope across the triangle)
-        mx += (wd * amx[k] + whole * (m0[k] * upx + m1[k] * upy + m2[k] * upz)
-               + (pmy * nz_[k] - pmz * ny_[k]))
-        my += (wd * amy[k] + whole * (m3[k] * upx + m4[k] * upy + m5[k] * upz)
-               + (pmz * nx_[k] - pmx * nz_[k]))
-        mz += (wd * amz[k] + whole * (m6[k] * upx + m7[k] * upy + m8[k] * upz)
-               + (pmx * ny_[k] - pmy * nx_[k]))
-        wet += whole * area[k] + piece
+        # a whole triangle's slope term: int r d dA = d_c A r_c - M up with M up = A / 12
+        # sum_k e_k (up . e_k), torque -(M up) x n; with the piece's: z x n, z = A (g / 4 q -
+        # whole / 12 sum_k u_k e_k) = A sum_k c_k e_k
+        a0 = g * w0 / four - whole * u0 / twelve
+        a1 = g * w1 / four - whole * u1 / twelve
+        a2 = g * w2 / four - whole * u2 / twelve
+        zx = area[k] * (a0 * e0x[k] + a1 * e1x[k] + a2 * e2x[k])
+        zy = area[k] * (a0 * e0y[k] + a1 * e1y[k] + a2 * e2y[k])
+        zz = area[k] * (a0 * e0z[k] + a1 * e1z[k] + a2 * e2z[k])
+        f = whole * dc + g                            # int d dA / A: whole + piece
+        fx += f * anx[k]
+        fy += f * any_[k]
+        fz += f * anz[k]
+        mx += f * amx[k] + (zy * nz_[k] - zz * ny_[k])
+        my += f * amy[k] + (zz * nx_[k] - zx * nz_[k])
+        mz += f * amz[k] + (zx * ny_[k] - zy * nx_[k])
+        wet += (whole + frac) * area[k]
     return fx, fy, fz, mx, my, mz, wet
 
 
