@@ -18,7 +18,7 @@ the largest height step between neighbouring nodes), so
 10 |r_a|_1 / cell) max|step|)`` (factor 2 for safety).  Both force methods are Lipschitz in d
 with constant A_a (the centroid rule's max(d, 0); the clipped integral of max(d - up.x, 0)),
 so a depth error moves the force by at most A_a delta d_a and the torque by at most
-A_a (|r_a| + radius_a) delta d_a.  The float32 block sums of B = 128 terms add at most
+A_a (|r_a| + radius_a) delta d_a.  The float32 block sums of B = 512 terms add at most
 (B + 2) eps sum |term| (worst-case summation bound gamma_B plus the casts of the table).
 """
 import pathlib

@@ -579,8 +579,11 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 # sums run (evaluate_at_precision).
 
 
-#: Triangles per block: the local arrays of phase 1 stay in the L1 cache.
-BLOCK = 128
+#: Triangles per block.  512 from throw-away interleaved timings of one force evaluation
+#: (torus and cargo, centroid rule and level waterline): 128 was 15-20 % slower (each block's
+#: loops have a fixed cost), 1024 and 2048 at most 5 % faster on the cargo only, and the float32
+#: block sums' rounding grows with the block; phase 1's local arrays (8 KB) stay in L1.
+BLOCK = 512
 #: The level waterline's fields (centroid, edges, normal, A n, A r x n, A, moments) in the
 #: BAND and SINGLE tables, for :func:`_band_block`.
 BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA)
