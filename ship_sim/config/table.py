@@ -200,7 +200,7 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     # --- solver speed (issue 10: the float32 two-phase triangle sums) --------------------------
     _p('solver.precision', STRING, 'float32',
        "Triangle sums of the pressure load: 'float32': float32 offsets, window heights and "
-       'per-block sums, two phases per block of 128 triangles (centroid rule and the '
+       'per-block sums, two phases per block of 512 triangles (centroid rule and the '
        "'level' waterline; still water's fully wet rows in float64 closed form; the rigid "
        "state stays float64); 'float64': every sum in float64 (the thesis).",
        choices=SOLVER_PRECISIONS),
