@@ -746,6 +746,17 @@ def _centroid_block(table, start, stop, clamp, depth):
 
 
 @njit(cache=True, inline='always')
+def _edge_rows(table, f_edge, start, stop):
+    """The 9 edge rows (corner k - centroid, k = 0, 1, 2; x, y, z) of a band or SINGLE table
+    over columns [start, stop): 1-D views, which LLVM vectorises (2-D indexing it does not)."""
+    return (table[f_edge, start:stop], table[f_edge + 1, start:stop],
+            table[f_edge + 2, start:stop], table[f_edge + 3, start:stop],
+            table[f_edge + 4, start:stop], table[f_edge + 5, start:stop],
+            table[f_edge + 6, start:stop], table[f_edge + 7, start:stop],
+            table[f_edge + 8, start:stop])
+
+
+@njit(cache=True, inline='always')
 def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, one):
     """The level waterline over rows [start, stop) of the band, branch-free: each
     row's corner depths d_k = d_c - up . e_k (e_k = corner_k - centroid) on the plane level
@@ -773,15 +784,7 @@ def _band_block(band, fields, start, stop, depth32, still, base, upx, upy, upz, 
     rx = band[f_r, start:stop]
     ry = band[f_r + 1, start:stop]
     rz = band[f_r + 2, start:stop]
-    e0x = band[f_edge, start:stop]
-    e0y = band[f_edge + 1, start:stop]
-    e0z = band[f_edge + 2, start:stop]
-    e1x = band[f_edge + 3, start:stop]
-    e1y = band[f_edge + 4, start:stop]
-    e1z = band[f_edge + 5, start:stop]
-    e2x = band[f_edge + 6, start:stop]
-    e2y = band[f_edge + 7, start:stop]
-    e2z = band[f_edge + 8, start:stop]
+    e0x, e0y, e0z, e1x, e1y, e1z, e2x, e2y, e2z = _edge_rows(band, f_edge, start, stop)
     nx_ = band[f_n, start:stop]
     ny_ = band[f_n + 1, start:stop]
     nz_ = band[f_n + 2, start:stop]
@@ -883,15 +886,7 @@ def _corner_counts(table, depth, start, count, upx, upy, upz):
     wet = zero
     dry = zero
     stop = start + count
-    e0x = table[F_EDGE, start:stop]
-    e0y = table[F_EDGE + 1, start:stop]
-    e0z = table[F_EDGE + 2, start:stop]
-    e1x = table[F_EDGE + 3, start:stop]
-    e1y = table[F_EDGE + 4, start:stop]
-    e1z = table[F_EDGE + 5, start:stop]
-    e2x = table[F_EDGE + 6, start:stop]
-    e2y = table[F_EDGE + 7, start:stop]
-    e2z = table[F_EDGE + 8, start:stop]
+    e0x, e0y, e0z, e1x, e1y, e1z, e2x, e2y, e2z = _edge_rows(table, F_EDGE, start, stop)
     for k in range(count):
         dc = depth[k]
         d0 = dc - (upx * e0x[k] + upy * e0y[k] + upz * e0z[k])
