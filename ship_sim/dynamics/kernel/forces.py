@@ -569,9 +569,9 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 # heights of each cell, blends them and accumulates d A n, d A (r x n) and the wetted area
 # (the level waterline: the rows certainly under the lowest surface so; the band of rows the
 # waterline may cross is clipped by a branch-free pass over contiguous rows, _band_block: on
-# waves in float32 at their float32 depth, SUB_BLOCK rows at a time, only where some row of
-# them may be cut (_wavy_band); in still water in float64 at their float64 depth, with the
-# wet rows in closed form, _still_wet_sums).  float32:
+# waves in float32 at their float32 depth, SUB_BLOCK rows at a time, only where their corner
+# depths say some row of them is cut (_wavy_band); in still water in float64 at their float64
+# depth, with the wet rows in closed form, _still_wet_sums).  float32:
 # the offsets from the COM (never world coordinates, so the rounding does not grow with the
 # distance from the origin), the window's heights and each block's sums; float64: the pose,
 # the sums over the blocks, rho g and the rigid state.  They need the whole hull inside the
@@ -584,8 +584,8 @@ def hydrostatic_world(state, tri, verts, params, modes, eta0, rate0, eta1, rate1
 #: loops have a fixed cost), 1024 and 2048 at most 5 % faster on the cargo only, and the float32
 #: block sums' rounding grows with the block; phase 1's local arrays (8 KB) stay in L1.
 BLOCK = 512
-#: The level waterline's fields (centroid, edges, normal, A n, A r x n, A, moments) in the
-#: BAND and SINGLE tables, for :func:`_band_block`.
+#: The level waterline's fields (centroid, edges, normal, A n, A r x n, A) in the BAND and
+#: SINGLE tables, for :func:`_band_block`.
 BAND_FIELDS = (B_R, B_EDGE, B_N, B_AN, B_AM, B_AREA)
 SINGLE_FIELDS = (F_R, F_EDGE, F_N, F_AN, F_AM, F_AREA)
 #: Band rows classified together on waves (all dry: skipped; all wet: whole triangles; else
